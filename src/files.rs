@@ -91,3 +91,66 @@ pub fn read(path: &Path) -> std::io::Result<Vec<u8>> {
         std::fs::read(path)
     }
 }
+
+/// A file written atomically: the bytes go to a temporary file in the same folder, which
+/// [`AtomicFile::commit`] flushes to disk and renames over the target. A crash, a full disk
+/// or an error before the commit leaves the target as it was (or absent), never half
+/// written; dropped uncommitted, the temporary file is removed.
+pub struct AtomicFile {
+    tmp: tempfile::NamedTempFile,
+    path: PathBuf,
+}
+
+impl AtomicFile {
+    pub fn create(path: &Path) -> std::io::Result<AtomicFile> {
+        let dir = path
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let tmp = tempfile::Builder::new()
+            .prefix(".skel-")
+            .suffix(".tmp")
+            .tempfile_in(dir)?;
+        Ok(AtomicFile {
+            tmp,
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Renames the written file over the target, with the given permissions (by default,
+    /// the temporary file's: readable and writable by the user only, as `tempfile` makes it,
+    /// widened to the usual 0644 where that means anything).
+    pub fn commit(self, permissions: Option<std::fs::Permissions>) -> std::io::Result<()> {
+        use std::io::Write;
+        let mut tmp = self.tmp;
+        tmp.flush()?;
+        tmp.as_file().sync_all()?;
+        let permissions = match permissions {
+            Some(p) => p,
+            None => default_permissions(tmp.path())?,
+        };
+        std::fs::set_permissions(tmp.path(), permissions)?;
+        tmp.persist(&self.path).map_err(|e| e.error)?;
+        Ok(())
+    }
+}
+
+#[cfg(unix)]
+fn default_permissions(_: &Path) -> std::io::Result<std::fs::Permissions> {
+    use std::os::unix::fs::PermissionsExt;
+    Ok(std::fs::Permissions::from_mode(0o644))
+}
+
+#[cfg(not(unix))]
+fn default_permissions(path: &Path) -> std::io::Result<std::fs::Permissions> {
+    Ok(std::fs::metadata(path)?.permissions())
+}
+
+impl std::io::Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.tmp.write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.tmp.flush()
+    }
+}

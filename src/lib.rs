@@ -1,10 +1,12 @@
 //! The command-line programs' shared code: finding files, reading them into a
-//! [`SourceMap`](skel_report::SourceMap), and the `check` command. The binaries in
+//! [`SourceMap`](skel_report::SourceMap), and the `check`, `run` and `repl` commands. The binaries in
 //! `src/bin/` are thin wrappers around it.
 
 pub mod check;
 pub mod files;
 pub mod fmt;
+pub mod repl;
+pub mod sim;
 
 /// The bundled figures, embedded so that `skelsim check` with no paths has something to check
 /// on a fresh machine (and so the binary works outside the repository).

@@ -2,7 +2,10 @@
 //!
 //! Every `.skel` file in `tests/fixtures/diagnostics/` is checked (with the `.coords` file
 //! beside it, if there is one) and its diagnostics are snapshotted in the short and the human
-//! rendering, in `tests/snapshots/diagnostics__<fixture>.snap`. A fixture named after a code's
+//! rendering, in `tests/snapshots/diagnostics__<fixture>.snap`. A `.moves` file is a movement
+//! script: it is checked against the `.skel` of the same name or, without one, the bundled
+//! human, and run if it checks clean, so that the processor's own diagnostics are covered
+//! too. A fixture named after a code's
 //! slug (`joint-placed-twice.skel`) must report that code, and every code must be reported by
 //! some fixture: a new code without a fixture fails here.
 //!
@@ -25,12 +28,16 @@ const UNTESTABLE: &[Code] = &[Code::UnreadableFile, Code::FileTooLarge];
 const FULL_SNAPSHOT_LIMIT: usize = 30;
 const SUMMARY_KEEP: usize = 3;
 
-/// A fixture: a skeleton's bytes and, if it has one, its coordinate file's.
+/// A fixture: a skeleton's bytes and, if it has one, its coordinate file's and a script's.
 struct Fixture {
     name: String,
     skel: Vec<u8>,
     coords: Option<Vec<u8>>,
+    moves: Option<Vec<u8>>,
 }
+
+const HUMAN_SKEL: &str = include_str!("../skeletons/human.skel");
+const HUMAN_COORDS: &str = include_str!("../skeletons/human.coords");
 
 /// The fixtures whose bytes are written here rather than in the folder.
 fn inline_fixtures() -> Vec<Fixture> {
@@ -39,6 +46,7 @@ fn inline_fixtures() -> Vec<Fixture> {
         name: "invalid-utf8".to_string(),
         skel: b"/* Gr\xf6\xdfe: 1.75 m */\nl_knee: x 0 150;\n\nbegin body\n  (l_hip l_knee l_ankle)\nend\n".to_vec(),
         coords: None,
+        moves: None,
     }]
 }
 
@@ -51,7 +59,7 @@ fn fixtures() -> Vec<Fixture> {
     for path in &paths {
         let ext = path.extension().and_then(|e| e.to_str());
         assert!(
-            matches!(ext, Some("skel" | "coords")),
+            matches!(ext, Some("skel" | "coords" | "moves")),
             "unexpected file in the fixtures: {}",
             path.display()
         );
@@ -68,15 +76,32 @@ fn fixtures() -> Vec<Fixture> {
         .filter(|p| p.extension().is_some_and(|e| e == "skel"))
         .map(|path| {
             let coords_path = path.with_extension("coords");
+            let moves_path = path.with_extension("moves");
             Fixture {
                 name: stem(path),
                 skel: std::fs::read(path).expect("a fixture"),
                 coords: coords_path
                     .is_file()
                     .then(|| std::fs::read(&coords_path).expect("a fixture's coordinates")),
+                moves: moves_path
+                    .is_file()
+                    .then(|| std::fs::read(&moves_path).expect("a fixture's script")),
             }
         })
         .collect();
+    // Scripts of their own run on the bundled human.
+    out.extend(
+        paths
+            .iter()
+            .filter(|p| p.extension().is_some_and(|e| e == "moves"))
+            .filter(|p| !p.with_extension("skel").is_file())
+            .map(|path| Fixture {
+                name: stem(path),
+                skel: HUMAN_SKEL.as_bytes().to_vec(),
+                coords: Some(HUMAN_COORDS.as_bytes().to_vec()),
+                moves: Some(std::fs::read(path).expect("a fixture's script")),
+            }),
+    );
     out.extend(inline_fixtures());
     out.sort_by(|a, b| a.name.cmp(&b.name));
     out
@@ -91,14 +116,48 @@ fn stem(path: &Path) -> String {
 
 fn check(fixture: &Fixture) -> (Checked, SourceMap) {
     let mut map = SourceMap::new();
-    let skel_name = format!("{}.skel", fixture.name);
-    let coords_name = format!("{}.coords", fixture.name);
-    let checked = skel::check::check_texts(
+    let (skel_name, coords_name) =
+        if fixture.moves.is_some() && fixture.skel == HUMAN_SKEL.as_bytes() {
+            ("human.skel".to_string(), "human.coords".to_string())
+        } else {
+            (
+                format!("{}.skel", fixture.name),
+                format!("{}.coords", fixture.name),
+            )
+        };
+    let mut checked = skel::check::check_texts(
         &mut map,
         &skel_name,
         &fixture.skel,
         fixture.coords.as_deref().map(|c| (coords_name.as_str(), c)),
     );
+    if let Some(moves) = &fixture.moves {
+        if checked.has_errors() {
+            return (checked, map);
+        }
+        let (program, found) = skel::sim::check_script_bytes(
+            &mut map,
+            &format!("{}.moves", fixture.name),
+            moves,
+            &checked.figure,
+            skel_sim::ScriptOptions::default(),
+        );
+        let errors = found.iter().any(Diagnostic::is_error);
+        checked.diagnostics.extend(found);
+        if !errors {
+            let mut sim = skel_sim::Processor::new(checked.figure.clone()).expect("coordinates");
+            let mut frames: Vec<skel_sim::Pose> = Vec::new();
+            let options = skel_sim::RunOptions {
+                strict: false,
+                initial_frame: true,
+            };
+            let ran =
+                skel_sim::run_program(&program, &mut sim, options, &mut frames, &mut |_, _| {})
+                    .expect("frames in memory");
+            assert_eq!(frames.len() as u64, program.frames, "{}", fixture.name);
+            checked.diagnostics.extend(ran);
+        }
+    }
     (checked, map)
 }
 
@@ -146,15 +205,21 @@ fn fixtures_match_their_snapshots() {
         let (checked, map) = check(&fixture);
         let mut settings = insta::Settings::clone_current();
         settings.set_omit_expression(true);
-        settings.set_description(format!(
-            "tests/fixtures/diagnostics/{}.skel{}",
-            fixture.name,
-            if fixture.coords.is_some() {
-                " (with its .coords)"
-            } else {
-                ""
-            }
-        ));
+        settings.set_description(match fixture.moves {
+            Some(_) => format!(
+                "tests/fixtures/diagnostics/{}.moves, checked and run",
+                fixture.name
+            ),
+            None => format!(
+                "tests/fixtures/diagnostics/{}.skel{}",
+                fixture.name,
+                if fixture.coords.is_some() {
+                    " (with its .coords)"
+                } else {
+                    ""
+                }
+            ),
+        });
         settings.bind(|| {
             insta::assert_snapshot!(
                 fixture.name.clone(),
@@ -190,12 +255,12 @@ fn every_code_is_exercised_by_some_fixture() {
         }
         match by_name.get(code.slug()) {
             None => missing.push(format!(
-                "{}: no fixture `{}.skel` in tests/fixtures/diagnostics",
+                "{}: no fixture `{}.skel` or `.moves` in tests/fixtures/diagnostics",
                 code.as_str(),
                 code.slug()
             )),
             Some(codes) if !codes.contains(&code) => missing.push(format!(
-                "{}: `{}.skel` does not report it (it reports {:?})",
+                "{}: fixture `{}` does not report it (it reports {:?})",
                 code.as_str(),
                 code.slug(),
                 codes.iter().map(|c| c.as_str()).collect::<Vec<_>>()
@@ -215,6 +280,7 @@ fn every_code_is_exercised_by_some_fixture() {
 fn correct_fixtures_are_clean() {
     let clean = [
         "clean-leg",
+        "clean-script",
         "high-to-low-range",
         "unconstrained-range",
         "zero-length-from-body-not-warned",

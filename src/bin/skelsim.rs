@@ -1,7 +1,9 @@
-//! `skelsim`: the skeleton animation system's command line. For now: `skelsim check`.
+//! `skelsim`: the skeleton animation system's command line: `check`, `run`, `repl`.
 
 use clap::{Parser, Subcommand, ValueEnum};
 use skel::check::{CheckOptions, TreeKind};
+use skel::repl::ReplCommand;
+use skel::sim::{FramesFormat, RunCommand};
 use skel_report::Format;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -44,6 +46,74 @@ enum Command {
         #[arg(long, value_name = "WHEN", default_value = "auto")]
         color: ColorChoice,
     },
+    /// Run a movement script (.moves) on a figure and write the frames it makes.
+    ///
+    /// The script is checked against the figure before anything runs; frame 0 is the initial
+    /// pose. The output is replaced only by a run without errors.
+    /// Exit status: 0 done, 1 errors in the files or the run, 2 usage or I/O problems.
+    Run {
+        /// The figure: a .skel file (with the .coords beside it) or a bundled one: human,
+        /// dragon, hand.
+        figure: PathBuf,
+        /// The movement script; `-` reads stdin.
+        script: PathBuf,
+        /// Where to write the frames; `-` is stdout.
+        #[arg(short, long, value_name = "FILE")]
+        output: PathBuf,
+        /// The figure's coordinate file, if not the .coords beside it.
+        #[arg(long, value_name = "FILE")]
+        coords: Option<PathBuf>,
+        /// The frames' format: skel-frames JSON (docs/movement.md) or CSV.
+        #[arg(long, value_name = "FORMAT", default_value = "json")]
+        format: FramesArg,
+        /// Playback rate recorded in the frames, frames per second.
+        #[arg(long, default_value_t = 30.0)]
+        fps: f64,
+        /// A request shortened by a constraint is an error, not a warning.
+        #[arg(long)]
+        strict: bool,
+        /// Treat warnings as errors.
+        #[arg(long)]
+        deny_warnings: bool,
+        /// The most frames the script may make.
+        #[arg(long, value_name = "N", default_value_t = 100_000)]
+        max_frames: u64,
+        /// How to print diagnostics (to stderr).
+        #[arg(long, value_name = "FORMAT", default_value = "human")]
+        message_format: MessageFormat,
+        /// When to colour human output.
+        #[arg(long, value_name = "WHEN", default_value = "auto")]
+        color: ColorChoice,
+    },
+    /// Move a figure by hand: type script statements one at a time, plus show, undo, frames,
+    /// save, write, joints, help, quit.
+    ///
+    /// With stdin redirected from a file, the input is checked whole before anything runs,
+    /// like a script.
+    Repl {
+        /// The figure: a .skel file (with the .coords beside it) or a bundled one.
+        figure: PathBuf,
+        #[arg(long, value_name = "FILE")]
+        coords: Option<PathBuf>,
+        /// A request shortened by a constraint is an error, not a warning.
+        #[arg(long)]
+        strict: bool,
+        /// Write the frames here when the session ends.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+        /// Playback rate recorded in written frames.
+        #[arg(long, default_value_t = 30.0)]
+        fps: f64,
+        /// When to colour output.
+        #[arg(long, value_name = "WHEN", default_value = "auto")]
+        color: ColorChoice,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum FramesArg {
+    Json,
+    Csv,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -90,9 +160,89 @@ fn normalise_tree_flag(args: impl Iterator<Item = std::ffi::OsString>) -> Vec<st
     out
 }
 
+fn colour(choice: ColorChoice, terminal: bool) -> bool {
+    match choice {
+        ColorChoice::Always => true,
+        ColorChoice::Never => false,
+        ColorChoice::Auto => terminal && std::env::var_os("NO_COLOR").is_none(),
+    }
+}
+
+fn message_format(format: MessageFormat, color: bool) -> Format {
+    match format {
+        MessageFormat::Human => Format::Human { color },
+        MessageFormat::Short => Format::Short,
+        MessageFormat::Json => Format::Json,
+    }
+}
+
 fn main() {
     let cli: Cli = skel::parse_args(normalise_tree_flag(std::env::args_os()));
     let code = match cli.command {
+        Command::Run {
+            figure,
+            script,
+            output,
+            coords,
+            format,
+            fps,
+            strict,
+            deny_warnings,
+            max_frames,
+            message_format: messages,
+            color,
+        } => {
+            if !(fps.is_finite() && fps > 0.0) {
+                eprintln!("error: --fps must be a positive number");
+                std::process::exit(skel::exit::USAGE_OR_IO);
+            }
+            let command = RunCommand {
+                figure,
+                coords,
+                script,
+                output,
+                frames_format: match format {
+                    FramesArg::Json => FramesFormat::Json,
+                    FramesArg::Csv => FramesFormat::Csv,
+                },
+                fps,
+                strict,
+                deny_warnings,
+                max_frames,
+                message_format: message_format(
+                    messages,
+                    colour(color, std::io::stderr().is_terminal()),
+                ),
+                progress: std::io::stderr().is_terminal(),
+            };
+            skel::sim::run(&command, &mut std::io::stderr().lock())
+        }
+        Command::Repl {
+            figure,
+            coords,
+            strict,
+            output,
+            fps,
+            color,
+        } => {
+            if !(fps.is_finite() && fps > 0.0) {
+                eprintln!("error: --fps must be a positive number");
+                std::process::exit(skel::exit::USAGE_OR_IO);
+            }
+            let command = ReplCommand {
+                figure,
+                coords,
+                strict,
+                output,
+                fps,
+                color: colour(color, std::io::stdout().is_terminal()),
+            };
+            skel::repl::run(
+                &command,
+                &mut std::io::stdout().lock(),
+                &mut std::io::stderr().lock(),
+            )
+        }
         Command::Check {
             paths,
             coords,
@@ -101,21 +251,11 @@ fn main() {
             deny_warnings,
             color,
         } => {
-            let color = match color {
-                ColorChoice::Always => true,
-                ColorChoice::Never => false,
-                ColorChoice::Auto => {
-                    std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none()
-                }
-            };
+            let color = colour(color, std::io::stdout().is_terminal());
             let options = CheckOptions {
                 paths,
                 coords,
-                format: match message_format {
-                    MessageFormat::Human => Format::Human { color },
-                    MessageFormat::Short => Format::Short,
-                    MessageFormat::Json => Format::Json,
-                },
+                format: self::message_format(message_format, color),
                 deny_warnings,
                 tree: tree.map(|t| match t {
                     TreeArg::Joint => TreeKind::Joint,

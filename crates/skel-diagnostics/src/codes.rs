@@ -1,7 +1,8 @@
 //! The stable diagnostic codes. A code never changes meaning once released; retired codes
 //! are not reused. `E` codes are errors and `W` codes warnings by default. The hundreds say
 //! where a problem is found: 0xx lexing and parsing, 1xx declarations, 2xx the description,
-//! 3xx coordinate files, 9xx the files themselves.
+//! 3xx coordinate files, 4xx movement scripts, 5xx moving a figure (found while a script
+//! runs), 9xx the files themselves.
 
 use crate::Severity;
 
@@ -82,6 +83,20 @@ codes! {
     NonFiniteCoordinate = "E0304", "non-finite-coordinate", Error, "A coordinate that is not a finite number (NaN, infinite or not a number at all).";
     WrongCoordinateCount = "E0305", "wrong-coordinate-count", Error, "A coordinate line without exactly three values.";
     ZeroLengthSegment = "W0306", "zero-length-segment", Warning, "Two connected joints at the same point.";
+    UnclosedBlock = "E0401", "unclosed-block", Error, "A `repeat` or `together` block in a movement script that is never closed by `end`.";
+    UnknownJoint = "E0402", "unknown-joint", Error, "A movement script names a joint the figure does not have.";
+    UndeclaredAxis = "E0403", "undeclared-axis", Error, "A request turns a joint about an axis it does not declare (a rigid joint declares none).";
+    PivotNotDistal = "E0404", "pivot-not-distal", Error, "A pivot joint that is not below the turning joint in the figure's tree.";
+    MalformedRequest = "E0405", "malformed-request", Error, "A request whose words are not `JOINT AXIS ANGLE` (bend) or `JOINT about PIVOT... AXIS ANGLE` (pivot).";
+    InvalidNumber = "E0406", "invalid-number", Error, "An angle that is not a finite number, or a count that is not a whole number in range.";
+    UnknownProgram = "E0407", "unknown-program", Error, "A statement that is neither a request nor a known motor program.";
+    InvalidParameter = "E0408", "invalid-parameter", Error, "A motor program's parameter that it does not take, that is missing, or whose value is of the wrong kind.";
+    TooManyFrames = "E0409", "too-many-frames", Error, "A script that would produce more frames than the limit.";
+    NestedTooDeeply = "E0410", "nested-too-deeply", Error, "Blocks in a movement script nested more than 64 deep.";
+    NotAllowedTogether = "E0411", "not-allowed-together", Error, "A statement inside a `together` block that is not a bend or a pivot.";
+    RequestShortened = "W0501", "request-shortened", Warning, "A request shortened to the largest angle that keeps every joint within its constraints.";
+    PivotsOffAxis = "E0502", "pivots-off-axis", Error, "Pivot joints that do not all lie on the axis of rotation.";
+    PivotDetaches = "E0503", "pivot-detaches", Error, "A local pivot that would pull a joint away from its parent, stretching a segment.";
     UnreadableFile = "E0901", "unreadable-file", Error, "A file that cannot be read.";
     FileTooLarge = "E0902", "file-too-large", Error, "A file larger than 4 GiB.";
 }

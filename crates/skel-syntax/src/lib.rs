@@ -20,6 +20,7 @@
 
 pub mod builder;
 pub mod lexer;
+pub mod moves;
 pub mod tree;
 
 use builder::{CoordsBuilder, SkelBuilder};
@@ -27,6 +28,7 @@ use lexer::{Lexer, Opener};
 use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
 use std::borrow::Cow;
 
+pub use moves::{parse_moves, MovesTree, ParsedMoves};
 pub use tree::{CoordsTree, SkelTree};
 
 #[allow(
@@ -39,6 +41,7 @@ pub use tree::{CoordsTree, SkelTree};
 mod generated {
     lalrpop_util::lalrpop_mod!(pub skeleton, "/skeleton.rs");
     lalrpop_util::lalrpop_mod!(pub coords, "/coords.rs");
+    lalrpop_util::lalrpop_mod!(pub moves, "/moves.rs");
 }
 
 /// A parsed `.skel` file.

@@ -1,0 +1,2 @@
+//! The bend benchmark (being written).
+fn main() {}

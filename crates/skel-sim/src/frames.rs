@@ -1,0 +1,242 @@
+//! The frame sequence a run produces, as files other programs read: the versioned JSON form
+//! (`skel-frames` version 1, documented in `docs/movement.md`) and CSV. Both are written
+//! frame by frame as the run makes them; the JSON form can be read back.
+
+use crate::processor::Pose;
+use crate::run::FrameSink;
+use serde::{Deserialize, Serialize};
+use skel_model::Figure;
+use std::io::Write;
+
+/// The value of the `format` field.
+pub const FORMAT: &str = "skel-frames";
+/// The version this crate writes and reads.
+pub const VERSION: u32 = 1;
+
+/// A joint as the frames file describes it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointInfo {
+    pub name: String,
+    /// The index of the parent joint; `null` for the top node.
+    pub parent: Option<u32>,
+    /// The declared axes, in declaration order: the order of this joint's angles.
+    pub axes: Vec<String>,
+}
+
+/// One frame.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FrameData {
+    /// Every joint's position, in the coordinate file's units.
+    pub positions: Vec<[f64; 3]>,
+    /// Every joint's local axes as a unit quaternion `[x, y, z, w]` taking local to global
+    /// coordinates (the identity in the initial pose).
+    pub orientations: Vec<[f64; 4]>,
+    /// Every joint's angles about its declared axes, in degrees (empty for a rigid joint).
+    pub angles: Vec<Vec<f64>>,
+}
+
+/// A whole frames file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Frames {
+    pub format: String,
+    pub version: u32,
+    /// Playback rate, frames per second.
+    pub fps: f64,
+    pub joints: Vec<JointInfo>,
+    pub frames: Vec<FrameData>,
+}
+
+/// The joints of a figure, as frames files list them.
+pub fn joint_infos(figure: &Figure) -> Vec<JointInfo> {
+    (0..figure.len() as u32)
+        .map(|j| JointInfo {
+            name: figure.name(j).to_string(),
+            parent: figure.parent(j),
+            axes: figure.axes[j as usize]
+                .iter()
+                .map(|d| d.axis.to_string())
+                .collect(),
+        })
+        .collect()
+}
+
+/// Reads a frames file and checks that it is consistent (every frame has every joint).
+pub fn read_frames(text: &str) -> Result<Frames, String> {
+    let frames: Frames = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    if frames.format != FORMAT {
+        return Err(format!(
+            "not a {FORMAT} file (format is `{}`)",
+            frames.format
+        ));
+    }
+    if frames.version != VERSION {
+        return Err(format!(
+            "{FORMAT} version {} is not supported (this is version {VERSION})",
+            frames.version
+        ));
+    }
+    let n = frames.joints.len();
+    for (j, joint) in frames.joints.iter().enumerate() {
+        if joint.parent.is_some_and(|p| p as usize >= j) {
+            return Err(format!(
+                "joint {j} (`{}`) has a parent after it",
+                joint.name
+            ));
+        }
+    }
+    for (i, f) in frames.frames.iter().enumerate() {
+        if f.positions.len() != n || f.orientations.len() != n || f.angles.len() != n {
+            return Err(format!("frame {i} does not have all {n} joints"));
+        }
+        for (j, a) in f.angles.iter().enumerate() {
+            if a.len() != frames.joints[j].axes.len() {
+                return Err(format!(
+                    "frame {i}: joint `{}` has {} angles for {} axes",
+                    frames.joints[j].name,
+                    a.len(),
+                    frames.joints[j].axes.len()
+                ));
+            }
+        }
+    }
+    Ok(frames)
+}
+
+fn number(out: &mut impl Write, v: f64) -> std::io::Result<()> {
+    // serde_json writes the shortest text that reads back the same number.
+    serde_json::to_writer(&mut *out, &v).map_err(std::io::Error::other)
+}
+
+/// Writes the JSON form frame by frame; [`JsonFrames::finish`] closes it.
+pub struct JsonFrames<W: Write> {
+    out: W,
+    axes: Vec<usize>,
+    frames: u64,
+}
+
+impl<W: Write> JsonFrames<W> {
+    pub fn new(mut out: W, figure: &Figure, fps: f64) -> std::io::Result<Self> {
+        write!(
+            out,
+            "{{\"format\":\"{FORMAT}\",\"version\":{VERSION},\"fps\":"
+        )?;
+        number(&mut out, fps)?;
+        out.write_all(b",\"joints\":")?;
+        serde_json::to_writer(&mut out, &joint_infos(figure)).map_err(std::io::Error::other)?;
+        out.write_all(b",\"frames\":[")?;
+        Ok(JsonFrames {
+            out,
+            axes: figure.axes.iter().map(|a| a.len()).collect(),
+            frames: 0,
+        })
+    }
+
+    pub fn finish(mut self) -> std::io::Result<W> {
+        self.out.write_all(b"\n]}\n")?;
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+impl<W: Write> FrameSink for JsonFrames<W> {
+    fn frame(&mut self, pose: &Pose) -> std::io::Result<()> {
+        let out = &mut self.out;
+        out.write_all(if self.frames == 0 { b"\n{" } else { b",\n{" })?;
+        self.frames += 1;
+        out.write_all(b"\"positions\":[")?;
+        for (i, p) in pose.positions.iter().enumerate() {
+            out.write_all(if i == 0 { b"[" } else { b",[" })?;
+            number(out, p.x)?;
+            out.write_all(b",")?;
+            number(out, p.y)?;
+            out.write_all(b",")?;
+            number(out, p.z)?;
+            out.write_all(b"]")?;
+        }
+        out.write_all(b"],\"orientations\":[")?;
+        for (i, q) in pose.frames.iter().enumerate() {
+            out.write_all(if i == 0 { b"[" } else { b",[" })?;
+            for (k, c) in [q.x, q.y, q.z, q.w].into_iter().enumerate() {
+                if k > 0 {
+                    out.write_all(b",")?;
+                }
+                number(out, c)?;
+            }
+            out.write_all(b"]")?;
+        }
+        out.write_all(b"],\"angles\":[")?;
+        for (i, a) in pose.angles.iter().enumerate() {
+            out.write_all(if i == 0 { b"[" } else { b",[" })?;
+            for (k, &v) in a[..self.axes[i]].iter().enumerate() {
+                if k > 0 {
+                    out.write_all(b",")?;
+                }
+                number(out, v)?;
+            }
+            out.write_all(b"]")?;
+        }
+        out.write_all(b"]}")
+    }
+}
+
+/// Writes CSV: a header, then a row per joint per frame:
+/// `frame,joint,x,y,z,qx,qy,qz,qw,angle1,angle2,angle3` (angles about the declared axes, in
+/// declaration order; empty where the joint declares fewer).
+pub struct CsvFrames<W: Write> {
+    out: W,
+    names: Vec<String>,
+    axes: Vec<usize>,
+    frame: u64,
+}
+
+impl<W: Write> CsvFrames<W> {
+    pub fn new(mut out: W, figure: &Figure) -> std::io::Result<Self> {
+        writeln!(out, "frame,joint,x,y,z,qx,qy,qz,qw,angle1,angle2,angle3")?;
+        Ok(CsvFrames {
+            out,
+            names: (0..figure.len() as u32)
+                .map(|j| csv_field(figure.name(j)))
+                .collect(),
+            axes: figure.axes.iter().map(|a| a.len()).collect(),
+            frame: 0,
+        })
+    }
+
+    pub fn finish(mut self) -> std::io::Result<W> {
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+/// Joint names are plain words, but quote anyway if one ever needs it.
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
+impl<W: Write> FrameSink for CsvFrames<W> {
+    fn frame(&mut self, pose: &Pose) -> std::io::Result<()> {
+        for j in 0..pose.positions.len() {
+            let (p, q, a) = (pose.positions[j], pose.frames[j], pose.angles[j]);
+            write!(self.out, "{},{},", self.frame, self.names[j])?;
+            for (k, v) in [p.x, p.y, p.z, q.x, q.y, q.z, q.w].into_iter().enumerate() {
+                if k > 0 {
+                    self.out.write_all(b",")?;
+                }
+                number(&mut self.out, v)?;
+            }
+            for (k, &v) in a.iter().enumerate() {
+                self.out.write_all(b",")?;
+                if k < self.axes[j] {
+                    number(&mut self.out, v)?;
+                }
+            }
+            self.out.write_all(b"\n")?;
+        }
+        self.frame += 1;
+        Ok(())
+    }
+}

@@ -1,0 +1,68 @@
+//! Shared by the movement processor's tests: the bundled human, loaded and checked.
+
+#![allow(dead_code)]
+
+use glam::DVec3;
+use skel_diagnostics::FileId;
+use skel_sim::Processor;
+
+pub const HUMAN_SKEL: &str = include_str!("../../../../skeletons/human.skel");
+pub const HUMAN_COORDS: &str = include_str!("../../../../skeletons/human.coords");
+pub const DRAGON_SKEL: &str = include_str!("../../../../skeletons/dragon.skel");
+pub const DRAGON_COORDS: &str = include_str!("../../../../skeletons/dragon.coords");
+
+pub fn figure(skel: &str, coords: &str) -> skel_model::Figure {
+    let mut checked = skel_model::check_skeleton(skel, FileId(0));
+    skel_model::apply_coords_text(&mut checked, coords, FileId(1));
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    checked.figure
+}
+
+pub fn human() -> Processor {
+    Processor::new(figure(HUMAN_SKEL, HUMAN_COORDS)).expect("the human has coordinates")
+}
+
+pub fn id(sim: &Processor, name: &str) -> u32 {
+    sim.figure()
+        .joint(name)
+        .unwrap_or_else(|| panic!("no joint {name}"))
+}
+
+pub fn pos(sim: &Processor, name: &str) -> DVec3 {
+    sim.position(id(sim, name))
+}
+
+/// The largest relative change of any segment's length from the initial pose.
+pub fn worst_length_error(sim: &Processor) -> f64 {
+    let figure = sim.figure();
+    let (now, then) = (&sim.pose().positions, &sim.initial_pose().positions);
+    let mut worst: f64 = 0.0;
+    for j in 0..figure.len() {
+        // The top node is a reference point, not a bone.
+        let Some(p) = figure.parent(j as u32).filter(|&p| p != 0) else {
+            continue;
+        };
+        let p = p as usize;
+        let (a, b) = ((now[j] - now[p]).length(), (then[j] - then[p]).length());
+        if b > 0.0 {
+            worst = worst.max((a - b).abs() / b);
+        }
+    }
+    worst
+}
+
+/// The largest departure of any joint's axes from orthonormality.
+pub fn worst_orthonormality_error(sim: &Processor) -> f64 {
+    let mut worst: f64 = 0.0;
+    for j in 0..sim.figure().len() as u32 {
+        let [x, y, z] = sim.axes(j);
+        for (a, b) in [(x, y), (y, z), (z, x)] {
+            worst = worst.max(a.dot(b).abs());
+        }
+        for a in [x, y, z] {
+            worst = worst.max((a.length() - 1.0).abs());
+        }
+        worst = worst.max((x.cross(y) - z).length());
+    }
+    worst
+}
