@@ -102,7 +102,7 @@ pub fn run(command: &ReplCommand, out: &mut dyn Write, err: &mut dyn Write) -> i
     };
     use std::io::IsTerminal;
     let code = if std::io::stdin().is_terminal() {
-        session.interactive(&loaded.name, err)
+        session.interactive(&mut map, &loaded.name, err)
     } else {
         let mut input = Vec::new();
         if let Err(e) = std::io::Read::read_to_end(&mut std::io::stdin(), &mut input) {
@@ -133,7 +133,7 @@ fn prompt_command(line: &str) -> Option<Vec<&str>> {
 }
 
 impl Session<'_> {
-    fn interactive(&mut self, figure_name: &str, err: &mut dyn Write) -> i32 {
+    fn interactive(&mut self, map: &mut SourceMap, figure_name: &str, err: &mut dyn Write) -> i32 {
         let mut editor = match rustyline::DefaultEditor::new() {
             Ok(e) => e,
             Err(e) => {
@@ -184,10 +184,12 @@ impl Session<'_> {
                 continue;
             }
             let text = std::mem::take(&mut pending);
-            let mut map = SourceMap::new();
+            // Each input is a file of its own in the session's map, beside the figure's
+            // files, so that a diagnostic can point into both.
+            let file = map.next_id();
             let name = format!("<input {line_no}>");
             let (program, diagnostics) = crate::sim::check_script_bytes(
-                &mut map,
+                map,
                 &name,
                 text.as_bytes(),
                 self.sim.figure(),
@@ -196,15 +198,15 @@ impl Session<'_> {
             if !diagnostics.is_empty() {
                 let _ = self
                     .out
-                    .write_all(skel_report::render(&diagnostics, &map, self.format).as_bytes());
+                    .write_all(skel_report::render(&diagnostics, map, self.format).as_bytes());
             }
             if diagnostics.iter().any(Diagnostic::is_error) {
                 continue;
             }
-            let tree = skel_syntax::parse_moves(&text, FileId(0)).tree;
+            let tree = skel_syntax::parse_moves(&text, file).tree;
             for (op, &id) in program.ops.iter().zip(&tree.top) {
                 let span = tree.stmt(id).span;
-                self.statement(op, &text[span.range()], &map);
+                self.statement(op, &text[span.range()], map);
             }
         }
         exit::OK

@@ -26,8 +26,9 @@ pub struct RunCommand {
     pub coords: Option<PathBuf>,
     /// The script; `-` reads standard input.
     pub script: PathBuf,
-    /// Where the frames go; `-` is standard output.
-    pub output: PathBuf,
+    /// Where the frames go; `-` is standard output; `None` checks (and runs) without
+    /// writing anything.
+    pub output: Option<PathBuf>,
     pub frames_format: FramesFormat,
     pub fps: f64,
     pub strict: bool,
@@ -185,57 +186,65 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
             return exit::PROBLEMS;
         }
     };
-    let to_stdout = command.output.as_os_str() == "-";
-    let result = if to_stdout {
-        let stdout = std::io::stdout();
-        let lock = std::io::BufWriter::new(stdout.lock());
-        write_frames(command, &program, &mut sim, lock).map(|(d, _)| d)
-    } else {
-        match AtomicFile::create(&command.output) {
-            Ok(file) => write_frames(command, &program, &mut sim, std::io::BufWriter::new(file))
-                .and_then(|(d, writer)| Ok((d, writer.into_inner().map_err(|e| e.into_error())?)))
-                .and_then(|(d, file)| {
-                    // Only a clean run replaces the output.
-                    if d.iter().any(Diagnostic::is_error)
-                        || (command.deny_warnings && !d.is_empty())
-                    {
-                        Ok(d)
-                    } else {
-                        file.commit(None).map(|()| d)
-                    }
-                }),
-            Err(e) => Err(e),
+    let result = match &command.output {
+        None => write_frames(command, &program, &mut sim, std::io::sink()).map(|(d, _)| d),
+        Some(path) if path.as_os_str() == "-" => {
+            let stdout = std::io::stdout();
+            let lock = std::io::BufWriter::new(stdout.lock());
+            write_frames(command, &program, &mut sim, lock).map(|(d, _)| d)
         }
+        Some(path) => AtomicFile::create(path).and_then(|file| {
+            let (d, writer) =
+                write_frames(command, &program, &mut sim, std::io::BufWriter::new(file))?;
+            let file = writer.into_inner().map_err(|e| e.into_error())?;
+            // Only a clean run replaces the output.
+            let clean = !d.iter().any(Diagnostic::is_error)
+                && !(command.deny_warnings && !d.is_empty());
+            if clean {
+                file.commit(None)?;
+            }
+            Ok(d)
+        }),
     };
     let runtime = match result {
         Ok(d) => d,
         Err(e) => {
-            let _ = writeln!(
-                err,
-                "error[E0901]: cannot write `{}`: {e}",
-                command.output.display()
-            );
+            let target = command.output.as_deref().unwrap_or(Path::new("-"));
+            let _ = writeln!(err, "error[E0901]: cannot write `{}`: {e}", target.display());
             return exit::USAGE_OR_IO;
         }
     };
     diagnostics.extend(runtime);
     let failed = report(command, &map, &mut diagnostics, err);
-    if failed {
-        let _ = writeln!(
-            err,
-            "error: the run had errors: {} was not written",
-            command.output.display()
-        );
-        return exit::PROBLEMS;
+    let human = matches!(command.message_format, Format::Human { .. });
+    match &command.output {
+        Some(path) if failed && path.as_os_str() != "-" => {
+            let _ = writeln!(
+                err,
+                "error: the run had errors: {} was not written",
+                path.display()
+            );
+        }
+        Some(path) if human && path.as_os_str() != "-" => {
+            let _ = writeln!(
+                err,
+                "wrote {} frames of `{}` to {}",
+                program.frames,
+                loaded.name,
+                path.display()
+            );
+        }
+        None if human && !failed => {
+            let _ = writeln!(
+                err,
+                "`{script_name}` checks and runs clean on `{}`: {} frames",
+                loaded.name, program.frames
+            );
+        }
+        _ => {}
     }
-    if !to_stdout && matches!(command.message_format, Format::Human { .. }) {
-        let _ = writeln!(
-            err,
-            "wrote {} frames of `{}` to {}",
-            program.frames,
-            loaded.name,
-            command.output.display()
-        );
+    if failed {
+        return exit::PROBLEMS;
     }
     exit::OK
 }

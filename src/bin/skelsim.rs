@@ -58,8 +58,12 @@ enum Command {
         /// The movement script; `-` reads stdin.
         script: PathBuf,
         /// Where to write the frames; `-` is stdout.
-        #[arg(short, long, value_name = "FILE")]
-        output: PathBuf,
+        #[arg(short, long, value_name = "FILE", required_unless_present = "check")]
+        output: Option<PathBuf>,
+        /// Only check the script against the figure (and run it to find what only running
+        /// finds); write nothing.
+        #[arg(long)]
+        check: bool,
         /// The figure's coordinate file, if not the .coords beside it.
         #[arg(long, value_name = "FILE")]
         coords: Option<PathBuf>,
@@ -183,6 +187,7 @@ fn main() {
             figure,
             script,
             output,
+            check,
             coords,
             format,
             fps,
@@ -200,7 +205,7 @@ fn main() {
                 figure,
                 coords,
                 script,
-                output,
+                output: if check { None } else { output },
                 frames_format: match format {
                     FramesArg::Json => FramesFormat::Json,
                     FramesArg::Csv => FramesFormat::Csv,

@@ -154,9 +154,9 @@ pub static KNEEBEND: Spec = Spec {
     params: &[
         Param {
             name: "depth",
-            kind: ParamKind::Number { min: 0.0, max: 180.0 },
+            kind: ParamKind::Number { min: -180.0, max: 180.0 },
             default: Default::Required,
-            help: "how far the knees bend, in degrees",
+            help: "how far the knees bend, in degrees (negative: straighten up again)",
         },
         Param {
             name: "lean",
@@ -245,15 +245,14 @@ struct KneeBend {
 fn start_kneebend(call: &Call, sim: &Processor) -> Box<dyn MotorRun> {
     let figure = sim.figure();
     let knees = call.args[3].joints().to_vec();
-    // Flex the way the first knee's range has room: + for the human (x 0 135).
+    // Flexion is the way the first knee's range reaches furthest from the straight leg
+    // (angle 0): + for the human (x 0 135).
     let knee = knees[0];
-    let slot = figure.axes[knee as usize]
-        .iter()
-        .position(|d| d.axis == KNEEBEND_AXIS)
-        .expect("validated");
-    let current = sim.angles(knee)[slot];
-    let sign = match figure.axes[knee as usize].iter().nth(slot).map(|d| d.range) {
-        Some(AngleRange::Limited { min, max }) if current - min > max - current => -1.0,
+    let sign = match figure.axes[knee as usize]
+        .get(KNEEBEND_AXIS)
+        .map(|d| d.range)
+    {
+        Some(AngleRange::Limited { min, max }) if -min > max => -1.0,
         _ => 1.0,
     };
     let depth = call.args[0].number();
@@ -301,13 +300,13 @@ impl MotorRun for KneeBend {
 
     fn shortfall(&self) -> Option<(String, Limit)> {
         let limit = self.limit?;
-        (self.achieved < self.requested - 1e-9).then(|| {
+        (self.achieved < self.requested.abs() - 1e-9).then(|| {
             (
                 format!(
                     "`kneebend depth {}` bent the knees {}° of the {}° asked",
                     crate::run::round(self.requested),
                     crate::run::round(self.achieved),
-                    crate::run::round(self.requested)
+                    crate::run::round(self.requested.abs())
                 ),
                 limit,
             )

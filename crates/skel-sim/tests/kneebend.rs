@@ -145,3 +145,20 @@ fn kneebend_needs_the_legs_it_names() {
     );
     assert!(diagnostics.iter().all(|d| d.code == Code::InvalidParameter));
 }
+
+#[test]
+fn down_and_up_again_returns_to_the_initial_pose() {
+    let (sim, frames, diagnostics) = run(
+        "kneebend depth 35 lean 10 over 7\nkneebend depth -35 lean -10 over 7\n",
+        false,
+    );
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    let (first, last) = (&frames[0], &frames[frames.len() - 1]);
+    for j in 0..sim.figure().len() {
+        assert!(
+            (first.positions[j] - last.positions[j]).length() < 1e-9,
+            "{}",
+            sim.figure().name(j as u32)
+        );
+    }
+}
