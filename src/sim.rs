@@ -198,8 +198,8 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
                 write_frames(command, &program, &mut sim, std::io::BufWriter::new(file))?;
             let file = writer.into_inner().map_err(|e| e.into_error())?;
             // Only a clean run replaces the output.
-            let clean = !d.iter().any(Diagnostic::is_error)
-                && !(command.deny_warnings && !d.is_empty());
+            let clean =
+                !d.iter().any(Diagnostic::is_error) && !(command.deny_warnings && !d.is_empty());
             if clean {
                 file.commit(None)?;
             }
@@ -210,7 +210,11 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
         Ok(d) => d,
         Err(e) => {
             let target = command.output.as_deref().unwrap_or(Path::new("-"));
-            let _ = writeln!(err, "error[E0901]: cannot write `{}`: {e}", target.display());
+            let _ = writeln!(
+                err,
+                "error[E0901]: cannot write `{}`: {e}",
+                target.display()
+            );
             return exit::USAGE_OR_IO;
         }
     };

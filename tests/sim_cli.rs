@@ -39,13 +39,21 @@ fn run_writes_the_frames_of_a_clean_script() {
     let frames = read_frames(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(frames.fps, 24.0);
     assert_eq!(frames.frames.len(), 31);
-    let elbow = frames.joints.iter().position(|j| j.name == "r_elbow").unwrap();
+    let elbow = frames
+        .joints
+        .iter()
+        .position(|j| j.name == "r_elbow")
+        .unwrap();
     assert_eq!(frames.joints[elbow].axes, ["x", "y"]);
     // Half way through the first wave the elbow is at -60, at the end back at 0.
     assert!((frames.frames[15].angles[elbow][0] + 60.0).abs() < 1e-9);
     assert!(frames.frames[30].angles[elbow][0].abs() < 1e-9);
     // The shoulder abducted: the right wrist is out to the side at shoulder height.
-    let wrist = frames.joints.iter().position(|j| j.name == "r_wrist").unwrap();
+    let wrist = frames
+        .joints
+        .iter()
+        .position(|j| j.name == "r_wrist")
+        .unwrap();
     let [x, y, _] = frames.frames[10].positions[wrist];
     assert!(x < -0.6 && (y - 1.44).abs() < 0.05, "{x} {y}");
 }
@@ -66,11 +74,18 @@ fn run_on_a_skeleton_file_pairs_its_coordinates_and_writes_csv() {
         .success();
     let csv = std::fs::read_to_string(&out).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines[0], "frame,joint,x,y,z,qx,qy,qz,qw,angle1,angle2,angle3");
+    assert_eq!(
+        lines[0],
+        "frame,joint,x,y,z,qx,qy,qz,qw,angle1,angle2,angle3"
+    );
     // 3 frames of 60 joints, and the header.
     let joints = lines.iter().filter(|l| l.starts_with("0,")).count();
     assert_eq!(lines.len(), 1 + 3 * joints);
-    let knee = lines.iter().rev().find(|l| l.starts_with("2,l_knee,")).unwrap();
+    let knee = lines
+        .iter()
+        .rev()
+        .find(|l| l.starts_with("2,l_knee,"))
+        .unwrap();
     let angle: f64 = knee.split(',').nth(9).unwrap().parse().unwrap();
     assert!((angle - 20.0).abs() < 1e-9, "{knee}");
     assert!(knee.ends_with(",,"), "a hinge has one angle: {knee}");
@@ -144,7 +159,8 @@ fn scripts_from_stdin_and_frames_to_stdout() {
         .write_stdin("bend l_elbow x -10\n")
         .assert()
         .success();
-    let frames = read_frames(&String::from_utf8(assert.get_output().stdout.clone()).unwrap()).unwrap();
+    let frames =
+        read_frames(&String::from_utf8(assert.get_output().stdout.clone()).unwrap()).unwrap();
     assert_eq!(frames.frames.len(), 2);
 }
 
@@ -160,7 +176,11 @@ fn usage_problems_exit_2() {
         .code(2)
         .stderr(predicates::str::contains("human, dragon, hand"));
     // A skeleton without coordinates cannot move.
-    let skel = write(dir.path(), "leg.skel", "knee: x 0 90;\nbegin body (hip knee ankle) end\n");
+    let skel = write(
+        dir.path(),
+        "leg.skel",
+        "knee: x 0 90;\nbegin body (hip knee ankle) end\n",
+    );
     skelsim()
         .arg("run")
         .arg(&skel)
@@ -187,10 +207,20 @@ fn the_prompt_from_a_file_runs_like_a_script() {
         saved.display(),
         frames.display()
     );
-    let assert = skelsim().args(["repl", "human"]).write_stdin(input).assert().success();
+    let assert = skelsim()
+        .args(["repl", "human"])
+        .write_stdin(input)
+        .assert()
+        .success();
     let stdout = String::from_utf8(assert.get_output().stdout.clone()).unwrap();
-    assert!(stdout.contains("frames 1–3: bend l_elbow x -90 over 3"), "{stdout}");
-    assert!(stdout.contains("angle x: -90.0000°  (limits -150 to 0)"), "{stdout}");
+    assert!(
+        stdout.contains("frames 1–3: bend l_elbow x -90 over 3"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("angle x: -90.0000°  (limits -150 to 0)"),
+        "{stdout}"
+    );
     assert!(stdout.contains("frames 4–7: repeat 2"), "{stdout}");
     assert!(stdout.contains("undid: repeat 2"), "{stdout}");
     assert_eq!(
@@ -224,7 +254,11 @@ fn the_prompt_checks_its_whole_input_first() {
     assert!(stderr.contains("did you mean `l_elbow`?"), "{stderr}");
     assert!(stderr.contains("E0403"), "{stderr}");
     assert!(stderr.contains("nothing was run"), "{stderr}");
-    assert!(out.stdout.is_empty(), "nothing ran: {:?}", String::from_utf8_lossy(&out.stdout));
+    assert!(
+        out.stdout.is_empty(),
+        "nothing ran: {:?}",
+        String::from_utf8_lossy(&out.stdout)
+    );
 }
 
 #[test]
@@ -238,7 +272,11 @@ fn check_only_runs_without_writing() {
         .success()
         .stderr(predicates::str::contains("checks and runs clean"));
     // What only running finds is found too.
-    let refused = write(dir.path(), "r.moves", "pivot body about l_ankle r_toe x 5\n");
+    let refused = write(
+        dir.path(),
+        "r.moves",
+        "pivot body about l_ankle r_toe x 5\n",
+    );
     skelsim()
         .args(["run", "human", "--check"])
         .arg(&refused)
