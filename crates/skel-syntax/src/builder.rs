@@ -128,12 +128,32 @@ pub struct SkelBuilder<'a> {
 impl<'a> SkelBuilder<'a> {
     /// Marks `recoveries` so that the lexer created next for this parse merges constructs
     /// into single tokens, which this builder's grammar accepts (see [`lexer::PARSER_DRIVEN`]).
+    ///
+    /// The tree is built in `recycled`'s arrays, emptied first: a caller that parses again
+    /// and again (an editor, a benchmark) keeps their memory instead of faulting in fresh
+    /// pages for every parse.
     pub(crate) fn new(
         text: &'a str,
         file: FileId,
         recoveries: &'a std::cell::Cell<u32>,
+        recycled: SkelTree,
     ) -> SkelBuilder<'a> {
         recoveries.set(recoveries.get() | lexer::PARSER_DRIVEN);
+        let mut tree = recycled;
+        tree.file = file;
+        tree.decls.clear();
+        tree.words.clear();
+        tree.nodes.clear();
+        tree.children.clear();
+        tree.top.clear();
+        tree.comments.clear();
+        // Generous guesses from the text's length (a typical skeleton has a node per 40
+        // bytes, a word per 15): growing a big array by doubling copies it and touches twice
+        // the memory, while capacity never used is never touched.
+        tree.nodes.reserve(text.len() / 16);
+        tree.children.reserve(text.len() / 16);
+        tree.words.reserve(text.len() / 8);
+        tree.decls.reserve(text.len() / 32);
         SkelBuilder {
             sink: ErrorSink {
                 text,
@@ -142,17 +162,7 @@ impl<'a> SkelBuilder<'a> {
                 diagnostics: Vec::new(),
                 at_eof: Vec::new(),
             },
-            tree: SkelTree {
-                file,
-                // Generous guesses from the text's length (a typical skeleton has a node per
-                // 40 bytes, a word per 15): growing a big array by doubling copies it and
-                // touches twice the memory, while capacity never used is never touched.
-                nodes: Vec::with_capacity(text.len() / 16),
-                children: Vec::with_capacity(text.len() / 16),
-                words: Vec::with_capacity(text.len() / 8),
-                decls: Vec::with_capacity(text.len() / 32),
-                ..SkelTree::default()
-            },
+            tree,
             pending: Vec::new(),
             last_item_end: 0,
             label_end: 0,

@@ -61,9 +61,19 @@ pub struct ParsedCoords {
 
 /// Parses a skeleton file. Never fails and never panics.
 pub fn parse_skeleton(text: &str, file: FileId) -> ParsedSkeleton {
+    parse_skeleton_in(text, file, SkelTree::default())
+}
+
+/// [`parse_skeleton`], building the tree in the arrays of `recycled` (a tree from an earlier
+/// parse, say), which it empties first: the same tree and diagnostics, without fresh memory
+/// for a caller that parses again and again.
+pub fn parse_skeleton_in(text: &str, file: FileId, mut recycled: SkelTree) -> ParsedSkeleton {
     let recoveries = std::cell::Cell::new(0);
-    let mut builder = SkelBuilder::new(text, file, &recoveries);
+    let comments = std::mem::take(&mut recycled.comments);
+    let mut builder = SkelBuilder::new(text, file, &recoveries, recycled);
     let mut lexer = Lexer::new(text, file, &recoveries);
+    lexer.comments = comments;
+    lexer.comments.clear();
     let result = generated::skeleton::FileParser::new().parse(&mut builder, lexer.by_ref());
     let mut diagnostics = std::mem::take(&mut lexer.diagnostics);
     if let Err(error) = result {
