@@ -6,94 +6,73 @@
 
 use crate::figure::*;
 use crate::names;
+use crate::names::{Found, SymbolTable};
 use crate::suggest::Suggester;
-use hashbrown::hash_table::{Entry, HashTable};
 use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
 use skel_syntax::lexer::BadKind;
 use skel_syntax::tree::*;
 
-/// A declaration as the symbol table keeps it.
-struct DeclEntry {
-    axes: CompactAxes,
-    name: Span,
-    used: bool,
-}
-
-/// The axes of a declaration as the symbol table keeps them: letters and bounds as written,
-/// in 56 bytes where an [`AxisSet`] takes 152 (a big skeleton declares most of its joints,
-/// and memory first touched costs a page fault). Every declared range is
-/// [`AngleRange::from_bounds`] of its bounds, so [`CompactAxes::expand`] gives the set back
-/// exactly.
-#[derive(Clone, Copy)]
-struct CompactAxes {
-    len: u8,
-    axes: [Axis; 3],
-    bounds: [(f64, f64); 3],
-}
-
-impl CompactAxes {
-    fn of(set: &AxisSet) -> CompactAxes {
-        let mut compact = CompactAxes {
-            len: 0,
-            axes: [Axis::X; 3],
-            bounds: [(0.0, 0.0); 3],
-        };
-        for decl in set.iter() {
-            debug_assert_eq!(
-                decl.range,
-                AngleRange::from_bounds(decl.written.0, decl.written.1)
-            );
-            compact.push(decl.axis, decl.written);
-        }
-        compact
-    }
-
-    fn push(&mut self, axis: Axis, bounds: (f64, f64)) {
-        self.axes[self.len as usize] = axis;
-        self.bounds[self.len as usize] = bounds;
-        self.len += 1;
-    }
-
-    fn expand(&self) -> AxisSet {
-        let mut set = AxisSet::default();
-        self.expand_into(&mut set);
-        set
-    }
-
-    /// Fills an empty set (in place: an `AxisSet` is big to move).
-    fn expand_into(&self, set: &mut AxisSet) {
-        for i in 0..self.len as usize {
-            let (a, b) = self.bounds[i];
-            set.push(AxisDecl {
-                axis: self.axes[i],
-                written: (a, b),
-                range: AngleRange::from_bounds(a, b),
-            });
-        }
-    }
-}
+/// [`Checker::joint_of`] of a symbol no joint has placed yet.
+const NO_JOINT: u32 = u32::MAX;
+/// [`Checker::joint_of`] of a declaration that repeats an earlier one (it has no symbol).
+const DUPLICATE: u32 = u32::MAX - 1;
 
 /// Checks a parsed skeleton and builds its figure. `diagnostics` receives the checker's
 /// findings (the parser's are the caller's).
 pub fn build_figure(text: &str, tree: &SkelTree, diagnostics: &mut Vec<Diagnostic>) -> Figure {
+    build_figure_with(text, tree, diagnostics, &mut Scratch::default())
+}
+
+/// The checker's working memory, which one check may hand to the next.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Scratch {
+    decl_axes: Vec<AxisSet>,
+    joint_symbol: Vec<u32>,
+    deferred: Vec<JointId>,
+}
+
+/// How many keys a batch of symbol-table operations reads ahead (see [`SymbolTable::touch`]).
+const BATCH: usize = 16;
+
+/// [`build_figure`], with working memory from `scratch` (and left there for the next check).
+pub(crate) fn build_figure_with(
+    text: &str,
+    tree: &SkelTree,
+    diagnostics: &mut Vec<Diagnostic>,
+    scratch: &mut Scratch,
+) -> Figure {
+    // Room for every joint the description can place (at most one per node), so that the
+    // figure's arrays never grow by copying; capacity never used is never touched.
+    let joints = tree.nodes.len();
+    let decls = tree.decls.len();
+    let mut decl_axes = std::mem::take(&mut scratch.decl_axes);
+    decl_axes.clear();
+    decl_axes.reserve(decls);
+    let mut joint_symbol = std::mem::take(&mut scratch.joint_symbol);
+    joint_symbol.clear();
+    joint_symbol.reserve(joints);
+    let mut deferred = std::mem::take(&mut scratch.deferred);
+    deferred.clear();
     let mut checker = Checker {
         text,
         tree,
         file: tree.file,
         diagnostics,
-        decls: HashTable::with_capacity(tree.decls.len()),
-        decl_order: Vec::with_capacity(tree.decls.len()),
+        symbols: SymbolTable::with_capacity(decls),
+        joint_of: Vec::with_capacity(decls + joints / 4),
+        decl_axes,
+        joint_symbol,
+        deferred,
         next_decl: 0,
     };
-    for (i, decl) in tree.decls.iter().enumerate() {
-        checker.declare(i, decl);
-    }
-    // Room for every joint the description can place (at most one per node), so that the
-    // figure's arrays never grow by copying; capacity never used is never touched.
-    let joints = tree.nodes.len();
+    checker.declare_all();
     let mut figure = Figure::with_capacity(joints, joints * 16);
     checker.top_level(&mut figure);
+    checker.resolve(&mut figure);
     checker.attach_declarations(&mut figure);
+    scratch.decl_axes = checker.decl_axes;
+    scratch.joint_symbol = checker.joint_symbol;
+    scratch.deferred = checker.deferred;
     figure
 }
 
@@ -102,14 +81,38 @@ struct Checker<'a, 'd> {
     tree: &'a SkelTree,
     file: FileId,
     diagnostics: &'d mut Vec<Diagnostic>,
-    /// The first declaration of each name, by index in `tree.decls`, hashed with
-    /// [`names::hash`] so that placing a joint hashes its name once for both tables.
-    decls: HashTable<u32>,
-    /// Declarations in order, by index in `tree.decls` (duplicates are `None`).
-    decl_order: Vec<Option<DeclEntry>>,
+    /// One symbol per distinct name, hashed with [`names::hash`]: a symbol below
+    /// `tree.decls.len()` is the first declaration of its name (its index in `tree.decls`),
+    /// the others are names placed but not declared, numbered in the order first placed. At
+    /// the end this table becomes the figure's name index ([`crate::names::NameTable`]).
+    symbols: SymbolTable,
+    /// The joint of each symbol (where its name is first placed), [`NO_JOINT`] while
+    /// unplaced; [`DUPLICATE`] for a declaration that repeats an earlier one.
+    joint_of: Vec<u32>,
+    /// The axes of each declaration, by index in `tree.decls`.
+    decl_axes: Vec<AxisSet>,
+    /// The symbol of each placed joint, [`NO_JOINT`] until [`Checker::resolve`] finds it.
+    joint_symbol: Vec<u32>,
+    /// The joints whose symbol [`Checker::resolve`] finds, in order.
+    deferred: Vec<JointId>,
     /// The declaration after the one the last placed joint used: files mostly declare
     /// joints in the order they place them, so it is tried before the hash table.
     next_decl: usize,
+}
+
+/// The name of a symbol (see [`Checker::symbols`]).
+#[inline]
+fn symbol_name<'t>(
+    text: &'t str,
+    decls: &[Decl],
+    names: &'t crate::names::NameTable,
+    joint_of: &[u32],
+    symbol: u32,
+) -> &'t str {
+    match decls.get(symbol as usize) {
+        Some(decl) => &text[decl.name.range()],
+        None => names.get(joint_of[symbol as usize]),
+    }
 }
 
 impl<'a> Checker<'a, '_> {
@@ -123,21 +126,37 @@ impl<'a> Checker<'a, '_> {
 
     // ---- Declarations ----
 
-    fn declare(&mut self, index: usize, decl: &Decl) {
+    /// Declares every declaration, in order, a batch at a time (see [`SymbolTable::touch`]).
+    fn declare_all(&mut self) {
+        let (text, decls) = (self.text, &self.tree.decls[..]);
+        let mut hashes = [0u64; BATCH];
+        for (b, batch) in decls.chunks(BATCH).enumerate() {
+            let mut touched = 0;
+            for (h, decl) in hashes.iter_mut().zip(batch) {
+                *h = names::hash(&text[decl.name.range()]);
+                touched ^= self.symbols.touch(*h);
+            }
+            std::hint::black_box(touched);
+            for (k, decl) in batch.iter().enumerate() {
+                self.declare(b * BATCH + k, decl, hashes[k]);
+            }
+        }
+    }
+
+    /// Declares `decl`, the `index`th, whose name has the [`names::hash`] `hash`.
+    fn declare(&mut self, index: usize, decl: &Decl, hash: u64) {
         let name = self.text(decl.name);
         let axes = self.axes(name, self.tree.decl_words(decl));
+        self.decl_axes.push(axes);
         let (text, decls) = (self.text, &self.tree.decls);
+        // Only declarations have symbols yet.
         let name_of = |i: u32| &text[decls[i as usize].name.range()];
-        let first = match self.decls.entry(
-            names::hash(name),
-            |&i| name_of(i) == name,
-            |&i| names::hash(name_of(i)),
-        ) {
-            Entry::Occupied(entry) => Some(*entry.get()),
-            Entry::Vacant(entry) => {
-                entry.insert(index as u32);
-                None
-            }
+        let first = match self
+            .symbols
+            .find_or_insert(hash, index as u32, |i| name_of(i) == name)
+        {
+            Found::Old(first) => Some(first),
+            Found::New => None,
         };
         if let Some(first) = first {
             let first_span = self.tree.decls[first as usize].name;
@@ -150,21 +169,17 @@ impl<'a> Checker<'a, '_> {
                 .with_secondary(first_span, "first declared here")
                 .with_help("merge the two declarations into one, or rename one of the joints"),
             );
-            self.decl_order.push(None);
+            self.joint_of.push(DUPLICATE);
             return;
         }
-        self.decl_order.push(Some(DeclEntry {
-            axes,
-            name: decl.name,
-            used: false,
-        }));
+        self.joint_of.push(NO_JOINT);
     }
 
     /// Validates `(AXIS LOW HIGH)*` and returns the axes.
-    fn axes(&mut self, joint: &str, words: &[Word]) -> CompactAxes {
+    fn axes(&mut self, joint: &str, words: &[Word]) -> AxisSet {
         match self.clean_axes(words) {
             Some(axes) => axes,
-            None => CompactAxes::of(&self.axes_reporting(joint, words)),
+            None => self.axes_reporting(joint, words),
         }
     }
 
@@ -172,12 +187,8 @@ impl<'a> Checker<'a, '_> {
     /// pass: distinct axis letters, each with two finite bounds within ±360° whose range
     /// holds 0. `None` for anything else, which [`Checker::axes_reporting`] then reports; on
     /// a clean declaration both give the same axes.
-    fn clean_axes(&self, words: &[Word]) -> Option<CompactAxes> {
-        let mut axes = CompactAxes {
-            len: 0,
-            axes: [Axis::X; 3],
-            bounds: [(0.0, 0.0); 3],
-        };
+    fn clean_axes(&self, words: &[Word]) -> Option<AxisSet> {
+        let mut axes = AxisSet::default();
         let triples = words.chunks_exact(3);
         if !triples.remainder().is_empty() {
             return None;
@@ -203,7 +214,7 @@ impl<'a> Checker<'a, '_> {
             {
                 return None;
             }
-            axes.push(axis, (a, b));
+            axes.push_bounds(axis, (a, b));
         }
         Some(axes)
     }
@@ -810,32 +821,90 @@ impl<'a> Checker<'a, '_> {
                 )),
             );
         }
-        if attach == NO_PARENT && figure.is_empty() {
-            let name = self.text(head);
-            let hash = names::hash(name);
-            let declaration = self.declaration(name, hash);
-            let (id, _) = figure.push_joint(name, hash, NO_PARENT, head, declaration.map(|d| d.1));
-            if let Some((axes, _)) = declaration {
-                axes.expand_into(&mut figure.axes[id as usize]);
-            }
-            return id;
-        }
         self.place(figure, head, attach)
     }
 
+    /// Places a joint: appends it to the figure, with its declaration's axes when the next
+    /// declaration in order is its name's. Any other name's symbol is found later, for all
+    /// such joints together ([`Checker::resolve`]), which also reports names placed twice.
     fn place(&mut self, figure: &mut Figure, name_span: Span, parent: JointId) -> JointId {
         let name = self.text(name_span);
-        let hash = names::hash(name);
-        let declaration = self.declaration(name, hash);
-        let (id, first) =
-            figure.push_joint(name, hash, parent, name_span, declaration.map(|d| d.1));
-        if let Some((axes, _)) = declaration {
-            axes.expand_into(&mut figure.axes[id as usize]);
-        }
-        if let Some(first) = first {
-            self.placed_twice(name, name_span, figure.placed_at[first as usize]);
-        }
+        let decls = &self.tree.decls;
+        let id = figure.len() as JointId;
+        // The next declaration in order, if it is this name's first, is what the table would
+        // find; reading in order saves its cache misses (and the hash).
+        let next = self.next_decl;
+        let (axes, declared_at) = match decls.get(next) {
+            Some(decl)
+                if self.joint_of[next] != DUPLICATE && &self.text[decl.name.range()] == name =>
+            {
+                self.next_decl = next + 1;
+                self.joint_symbol.push(next as u32);
+                (self.decl_axes[next], Some(decl.name))
+            }
+            _ => {
+                self.joint_symbol.push(NO_JOINT);
+                self.deferred.push(id);
+                (AxisSet::default(), None)
+            }
+        };
+        figure.push_joint(name, parent, name_span, declared_at, axes);
         id
+    }
+
+    /// Finds the symbols of the joints [`Checker::place`] deferred, a batch at a time (see
+    /// [`SymbolTable::touch`]), gives the declared ones their declarations, and reports every
+    /// joint whose name was placed before.
+    fn resolve(&mut self, figure: &mut Figure) {
+        let deferred = std::mem::take(&mut self.deferred);
+        self.symbols.reserve(deferred.len());
+        let decls = &self.tree.decls[..];
+        let mut hashes = [0u64; BATCH];
+        for batch in deferred.chunks(BATCH) {
+            let mut touched = 0;
+            for (h, &j) in hashes.iter_mut().zip(batch) {
+                *h = names::hash(figure.names.get(j));
+                touched ^= self.symbols.touch(*h);
+            }
+            std::hint::black_box(touched);
+            for (&j, &hash) in batch.iter().zip(&hashes) {
+                let (text, names, joint_of) = (self.text, &figure.names, &self.joint_of);
+                let name = names.get(j);
+                let new = joint_of.len() as u32;
+                let symbol = match self.symbols.find_or_insert(hash, new, |s| {
+                    symbol_name(text, decls, names, joint_of, s) == name
+                }) {
+                    Found::Old(s) => s,
+                    Found::New => {
+                        // Only a deferred joint can have a name no declaration has, and
+                        // these come in order: this is its first placement.
+                        self.joint_of.push(j);
+                        new
+                    }
+                };
+                self.joint_symbol[j as usize] = symbol;
+                if let Some(decl) = decls.get(symbol as usize) {
+                    figure.axes[j as usize] = self.decl_axes[symbol as usize];
+                    figure.declared_at[j as usize] = Some(decl.name);
+                }
+            }
+        }
+        self.deferred = deferred;
+        // The first placement of each name, in order; every later one is reported.
+        for j in 0..figure.len() {
+            let s = self.joint_symbol[j] as usize;
+            let first = self.joint_of[s];
+            if first == NO_JOINT {
+                self.joint_of[s] = j as u32;
+            } else if first != j as u32 {
+                let again = figure.placed_at[j];
+                self.placed_twice(
+                    figure.names.get(j as u32),
+                    again,
+                    figure.placed_at[first as usize],
+                );
+            }
+        }
     }
 
     #[cold]
@@ -854,37 +923,22 @@ impl<'a> Checker<'a, '_> {
 
     // ---- Symbol table ----
 
-    /// The axes and place of the (first) declaration of a joint being placed, which is thereby
-    /// used. `hash` is the name's [`names::hash`].
-    fn declaration(&mut self, name: &str, hash: u64) -> Option<(CompactAxes, Span)> {
-        // The next declaration in order, if it is this name's (its first: duplicates have no
-        // entry), is what the hash table would find; reading in order saves its cache misses.
-        let d = match self.decl_order.get(self.next_decl) {
-            Some(Some(entry)) if self.text(entry.name) == name => self.next_decl,
-            _ => {
-                let (text, decls) = (self.text, &self.tree.decls);
-                *self
-                    .decls
-                    .find(hash, |&i| &text[decls[i as usize].name.range()] == name)?
-                    as usize
-            }
-        };
-        self.next_decl = d + 1;
-        let entry = self.decl_order[d].as_mut()?;
-        entry.used = true;
-        Some((entry.axes, entry.name))
-    }
-
-    /// Finishes the tree and reports the declarations no joint used. Placing a joint attaches
-    /// its declaration (see [`Checker::declaration`]), so only the unused are left here.
+    /// Finishes the tree, makes the symbol table the figure's name index, and reports the
+    /// declarations no joint used.
     fn attach_declarations(&mut self, figure: &mut Figure) {
         figure.finish_subtrees();
-        let unplaced: Vec<&DeclEntry> = self
-            .decl_order
-            .iter()
-            .flatten()
-            .filter(|e| !e.used)
+        let unplaced: Vec<usize> = (0..self.tree.decls.len())
+            .filter(|&d| self.joint_of[d] == NO_JOINT)
             .collect();
+        let mut symbols = std::mem::take(&mut self.symbols);
+        // The index holds placed names only.
+        for &d in &unplaced {
+            let name = self.text(self.tree.decls[d].name);
+            symbols.remove(names::hash(name), d as u32);
+        }
+        figure
+            .names
+            .set_index(symbols, std::mem::take(&mut self.joint_of));
         if unplaced.is_empty() {
             return;
         }
@@ -895,12 +949,13 @@ impl<'a> Checker<'a, '_> {
             .map(|j| figure.names.get(j));
         let mut suggester = Suggester::new(rigid);
         let mut diagnostics = Vec::new();
-        for entry in unplaced {
-            let name = self.text(entry.name);
+        for d in unplaced {
+            let declared_at = self.tree.decls[d].name;
+            let name = self.text(declared_at);
             figure.unplaced.push(UnplacedJoint {
                 name: name.to_string(),
-                axes: entry.axes.expand(),
-                declared_at: entry.name,
+                axes: self.decl_axes[d],
+                declared_at,
             });
             if !report {
                 continue;
@@ -908,7 +963,7 @@ impl<'a> Checker<'a, '_> {
             let mut d = Diagnostic::new(
                 Code::DeclaredNotPlaced,
                 format!("joint `{name}` is declared but never placed"),
-                Label::new(entry.name, "declared here"),
+                Label::new(declared_at, "declared here"),
             );
             d = match suggester.suggest(name) {
                 Some(near) => {

@@ -91,29 +91,132 @@ pub struct AxisDecl {
 
 /// Up to three declared axes, in declaration order (the order in which a joint's angles are
 /// decomposed).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+///
+/// Stored compactly (56 bytes: a big figure has one set per joint, and memory first touched
+/// costs a page fault): the letters, the bounds as written, and how each range follows from
+/// its bounds. An [`AxisDecl`] is rebuilt on access, so [`AxisSet::iter`] and
+/// [`AxisSet::get`] give values, not references. A set holds any declaration whose range is
+/// [`AngleRange::Free`] or `Limited` by its two written bounds (in either order), which is
+/// every declaration [`AngleRange::from_bounds`] makes.
+#[derive(Clone, Copy)]
 pub struct AxisSet {
     len: u8,
-    axes: [Option<AxisDecl>; 3],
+    axes: [Axis; 3],
+    forms: [RangeForm; 3],
+    written: [(f64, f64); 3],
+}
+
+/// How an axis's range follows from its written bounds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum RangeForm {
+    /// `Limited { min: written.0, max: written.1 }`.
+    InOrder,
+    /// `Limited { min: written.1, max: written.0 }`.
+    Swapped,
+    Free,
+}
+
+impl RangeForm {
+    /// The form of `range` for bounds `written`, if it has one.
+    fn of(written: (f64, f64), range: AngleRange) -> Option<RangeForm> {
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        match range {
+            AngleRange::Free => Some(RangeForm::Free),
+            AngleRange::Limited { min, max } if same(min, written.0) && same(max, written.1) => {
+                Some(RangeForm::InOrder)
+            }
+            AngleRange::Limited { min, max } if same(min, written.1) && same(max, written.0) => {
+                Some(RangeForm::Swapped)
+            }
+            AngleRange::Limited { .. } => None,
+        }
+    }
+
+    fn range(self, (a, b): (f64, f64)) -> AngleRange {
+        match self {
+            RangeForm::InOrder => AngleRange::Limited { min: a, max: b },
+            RangeForm::Swapped => AngleRange::Limited { min: b, max: a },
+            RangeForm::Free => AngleRange::Free,
+        }
+    }
+}
+
+impl Default for AxisSet {
+    fn default() -> AxisSet {
+        AxisSet {
+            len: 0,
+            axes: [Axis::X; 3],
+            forms: [RangeForm::Free; 3],
+            written: [(0.0, 0.0); 3],
+        }
+    }
+}
+
+impl PartialEq for AxisSet {
+    fn eq(&self, other: &AxisSet) -> bool {
+        self.iter().eq(other.iter())
+    }
+}
+
+impl fmt::Debug for AxisSet {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut axes: [Option<AxisDecl>; 3] = [None; 3];
+        for (slot, decl) in axes.iter_mut().zip(self.iter()) {
+            *slot = Some(decl);
+        }
+        f.debug_struct("AxisSet")
+            .field("len", &self.len)
+            .field("axes", &axes)
+            .finish()
+    }
 }
 
 impl AxisSet {
-    /// Adds an axis; returns `false` (and adds nothing) if it is already there.
+    /// Adds an axis; returns `false` (and adds nothing) if it is already there, if the set is
+    /// full, or if the range is neither `Free` nor limited by the written bounds.
     pub fn push(&mut self, decl: AxisDecl) -> bool {
         if self.get(decl.axis).is_some() || self.len == 3 {
             return false;
         }
-        self.axes[self.len as usize] = Some(decl);
+        let Some(form) = RangeForm::of(decl.written, decl.range) else {
+            return false;
+        };
+        let i = self.len as usize;
+        self.axes[i] = decl.axis;
+        self.forms[i] = form;
+        self.written[i] = decl.written;
         self.len += 1;
         true
     }
 
-    pub fn get(&self, axis: Axis) -> Option<&AxisDecl> {
+    /// Adds an axis whose range is [`AngleRange::from_bounds`] of the bounds as written, for a
+    /// caller that has checked that the axis is new and the set not full.
+    pub(crate) fn push_bounds(&mut self, axis: Axis, (a, b): (f64, f64)) {
+        debug_assert!(self.len < 3 && self.get(axis).is_none());
+        let form = match AngleRange::from_bounds(a, b) {
+            AngleRange::Free => RangeForm::Free,
+            // `from_bounds` puts the smaller first: unless `a <= b`, the bounds swapped.
+            AngleRange::Limited { .. } if a <= b => RangeForm::InOrder,
+            AngleRange::Limited { .. } => RangeForm::Swapped,
+        };
+        let i = self.len as usize;
+        self.axes[i] = axis;
+        self.forms[i] = form;
+        self.written[i] = (a, b);
+        self.len += 1;
+    }
+
+    pub fn get(&self, axis: Axis) -> Option<AxisDecl> {
         self.iter().find(|d| d.axis == axis)
     }
 
-    pub fn iter(&self) -> impl Iterator<Item = &AxisDecl> + '_ {
-        self.axes[..self.len as usize].iter().flatten()
+    /// The axes, in declaration order.
+    pub fn iter(&self) -> impl Iterator<Item = AxisDecl> + '_ {
+        (0..self.len as usize).map(move |i| AxisDecl {
+            axis: self.axes[i],
+            written: self.written[i],
+            range: self.forms[i].range(self.written[i]),
+        })
     }
 
     pub fn len(&self) -> usize {
@@ -225,10 +328,11 @@ impl Figure {
     }
 
     /// An empty figure with room for `joints` joints whose names total `name_bytes` bytes, so
-    /// that building a big figure does not reallocate (and copy) its arrays as they grow.
+    /// that building a big figure does not reallocate (and copy) its arrays as they grow. Its
+    /// names have no lookup index until the checker gives it one.
     pub(crate) fn with_capacity(joints: usize, name_bytes: usize) -> Figure {
         Figure {
-            names: NameTable::with_capacity(joints, name_bytes),
+            names: NameTable::unindexed_with_capacity(joints, name_bytes),
             parent: Vec::with_capacity(joints),
             subtree_end: Vec::with_capacity(joints),
             depth: Vec::with_capacity(joints),
@@ -241,19 +345,19 @@ impl Figure {
         }
     }
 
-    /// Appends a joint, with the place of its declaration if it has one (the caller fills in
-    /// its axes, in place). `hash` is the name's [`crate::names::hash`], which the caller
-    /// also used to find the declaration. Returns the new joint and the earlier joint of the
-    /// same name, if any.
+    /// Appends a joint, with its axes and the place of its declaration if it has one. The
+    /// name is not indexed: the checker indexes all names at the end. Returns the new joint.
+    #[inline]
     pub(crate) fn push_joint(
         &mut self,
         name: &str,
-        hash: u64,
         parent: JointId,
         placed_at: Span,
         declared_at: Option<Span>,
-    ) -> (JointId, Option<JointId>) {
-        let (id, first) = self.names.push_hashed(name, hash);
+        axes: AxisSet,
+    ) -> JointId {
+        let id = self.parent.len() as JointId;
+        self.names.push_unindexed(name);
         let depth = if parent == NO_PARENT {
             0
         } else {
@@ -262,12 +366,12 @@ impl Figure {
         self.parent.push(parent);
         self.subtree_end.push(id + 1);
         self.depth.push(depth);
-        self.axes.push(AxisSet::default());
+        self.axes.push(axes);
         self.declared_at.push(declared_at);
         self.placed_at.push(placed_at);
         self.positions.push([f64::NAN; 3]);
         self.coords_at.push(None);
-        (id, first)
+        id
     }
 
     /// Computes `subtree_end` from `parent`, children before parents (pre-order reversed).

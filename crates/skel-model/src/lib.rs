@@ -44,9 +44,28 @@ impl Checked {
 
 /// Parses and checks a skeleton.
 pub fn check_skeleton(text: &str, file: FileId) -> Checked {
-    let parsed = skel_syntax::parse_skeleton(text, file);
+    check_skeleton_with(&mut CheckBuffers::default(), text, file)
+}
+
+/// The working memory of [`check_skeleton_with`]: the syntax tree's arrays and the checker's,
+/// kept from one check to the next. A program that checks again and again (an editor on
+/// every change, a batch of files) saves the cost of fresh memory, which for a big figure is
+/// a good part of the whole (every page first touched is a page fault). The figure itself is
+/// always new: it is the result.
+#[derive(Clone, Debug, Default)]
+pub struct CheckBuffers {
+    tree: skel_syntax::SkelTree,
+    scratch: check::Scratch,
+}
+
+/// [`check_skeleton`] with working memory from `buffers`, left there for the next check: the
+/// same figure and diagnostics.
+pub fn check_skeleton_with(buffers: &mut CheckBuffers, text: &str, file: FileId) -> Checked {
+    let parsed = skel_syntax::parse_skeleton_in(text, file, std::mem::take(&mut buffers.tree));
     let mut diagnostics = parsed.diagnostics;
-    let figure = check::build_figure(text, &parsed.tree, &mut diagnostics);
+    let figure =
+        check::build_figure_with(text, &parsed.tree, &mut diagnostics, &mut buffers.scratch);
+    buffers.tree = parsed.tree;
     skel_diagnostics::sort_diagnostics(&mut diagnostics);
     Checked {
         figure,
