@@ -123,6 +123,8 @@ pub struct SkelBuilder<'a> {
     last_item_end: usize,
     /// End of the `:` of the most recent label: where a declaration without words ends.
     label_end: usize,
+    /// The tokens of merged compounds, from the lexer.
+    merged: &'a std::cell::RefCell<lexer::MergedCompounds>,
 }
 
 impl<'a> SkelBuilder<'a> {
@@ -137,6 +139,7 @@ impl<'a> SkelBuilder<'a> {
         file: FileId,
         recoveries: &'a std::cell::Cell<u32>,
         recycled: SkelTree,
+        merged: &'a std::cell::RefCell<lexer::MergedCompounds>,
     ) -> SkelBuilder<'a> {
         recoveries.set(recoveries.get() | lexer::PARSER_DRIVEN);
         let mut tree = recycled;
@@ -166,6 +169,7 @@ impl<'a> SkelBuilder<'a> {
             pending: Vec::new(),
             last_item_end: 0,
             label_end: 0,
+            merged,
         }
     }
 
@@ -414,11 +418,12 @@ impl<'a> SkelBuilder<'a> {
             Limb(Open),
         }
         let text = self.sink.text;
+        let mut merged = self.merged.borrow_mut();
+        let mut tokens = merged.tokens_of(l);
         let mut frames: Vec<Frame> = Vec::new();
-        let mut at = l;
         loop {
-            let (part, end) = lexer::compound_part(text, at);
-            at = end;
+            let (part, rest) = lexer::compound_part(text, tokens);
+            tokens = rest;
             match part {
                 CompoundPart::Begin(bl, br, hl, hr) => {
                     frames.push(Frame::Compound((bl, br, self.mark()), (hl, hr)))

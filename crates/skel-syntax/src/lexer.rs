@@ -119,6 +119,41 @@ pub struct Lexer<'a> {
     /// The open compounds (`false`) and limbs (`true`) while [`Lexer::merge_compound`] looks
     /// ahead, kept to reuse its memory.
     frames: Vec<bool>,
+    /// Where [`Lexer::merge_compound`] leaves the tokens of each merged compound for the
+    /// builder, which then need not read them again. No compound is merged without it.
+    pub(crate) merged: Option<&'a std::cell::RefCell<MergedCompounds>>,
+}
+
+/// The tokens of the merged compounds ([`Tok::Compound`]) of one parse, as the lexer found
+/// them, for the builder: the lexer checks a compound token by token before merging it, and
+/// so knows where each token is.
+#[derive(Debug, Default)]
+pub(crate) struct MergedCompounds {
+    /// `start..end` of every token of every merged compound, in order: `begin`, its head,
+    /// names, `(`, `)`, `end`.
+    tokens: Vec<(u32, u32)>,
+    /// For each merged compound, in order: where its `begin` is and where its tokens start
+    /// in `tokens`.
+    compounds: Vec<(u32, u32)>,
+    /// The first compound the builder has not read (the parser may drop a merged token in
+    /// error recovery, and the builder then never asks for it).
+    next: usize,
+}
+
+impl MergedCompounds {
+    /// The tokens of the merged compound whose `begin` is at `at`.
+    pub(crate) fn tokens_of(&mut self, at: usize) -> &[(u32, u32)] {
+        while self.compounds[self.next].0 as usize != at {
+            self.next += 1;
+        }
+        let start = self.compounds[self.next].1 as usize;
+        self.next += 1;
+        let end = self
+            .compounds
+            .get(self.next)
+            .map_or(self.tokens.len(), |c| c.1 as usize);
+        &self.tokens[start..end]
+    }
 }
 
 /// How many syntax errors the parser recovers from before the rest of a file is skipped.
@@ -133,6 +168,7 @@ impl<'a> Lexer<'a> {
             merge: recoveries.get() & PARSER_DRIVEN != 0,
             merge_compounds_from: 0,
             frames: Vec::new(),
+            merged: None,
             unclosed: Vec::new(),
             at_eof: false,
             recoveries,
@@ -421,12 +457,20 @@ impl<'a> Lexer<'a> {
         if begin < self.merge_compounds_from {
             return None;
         }
+        let merged = self.merged?;
+        let mut merged = merged.borrow_mut();
+        let mark = merged.tokens.len();
+        merged.tokens.push((begin as u32, begin as u32 + 5));
         let (pos, comments, diagnostics) = (self.pos, self.comments.len(), self.diagnostics.len());
         let mut frames = std::mem::take(&mut self.frames);
         frames.clear();
         frames.push(false);
-        let end = self.well_formed_compound(&mut frames);
+        let end = self.well_formed_compound(&mut frames, &mut merged.tokens);
         self.frames = frames;
+        match end {
+            Some(_) => merged.compounds.push((begin as u32, mark as u32)),
+            None => merged.tokens.truncate(mark),
+        }
         if end.is_none() {
             // The compounds inside this one that start before where it failed are not tried:
             // those still open there fail there too, and not trying the others keeps the
@@ -443,19 +487,30 @@ impl<'a> Lexer<'a> {
     /// compound ends or at the first token that would not be its head, an item of a compound
     /// (a name, `(`, `begin`, `end`) or a link of a limb (a name, `begin`, `)`).
     /// A `:` stops it too, so no name here is a label.
-    fn well_formed_compound(&mut self, frames: &mut Vec<bool>) -> Option<usize> {
+    /// Each token's `start..end` goes to `tokens`.
+    fn well_formed_compound(
+        &mut self,
+        frames: &mut Vec<bool>,
+        tokens: &mut Vec<(u32, u32)>,
+    ) -> Option<usize> {
         let mut head = true; // a name must follow `begin`
         loop {
             self.skip_trivia();
             let &b = self.bytes.get(self.pos)?;
             let in_limb = *frames.last()?;
+            let at = self.pos as u32;
             match b {
-                b'(' if !in_limb && !head => frames.push(true),
+                b'(' if !in_limb && !head => {
+                    frames.push(true);
+                    tokens.push((at, at + 1));
+                }
                 b')' if in_limb => {
                     frames.pop();
+                    tokens.push((at, at + 1));
                 }
                 _ if starts_word(self.text, self.pos) => {
                     let (end, tok) = scan_word(self.text, self.pos);
+                    tokens.push((at, end as u32));
                     match tok {
                         Tok::Name => {}
                         Tok::Begin if !head => {
@@ -872,7 +927,7 @@ pub(crate) fn merged_limb_names(
     }
 }
 
-/// A token of a merged compound ([`Tok::Compound`]), as the builder reads it again.
+/// A token of a merged compound ([`Tok::Compound`]), as the builder reads it.
 pub(crate) enum CompoundPart {
     /// `begin` at `.0..(.1)`, its head at `.2..(.3)`.
     Begin(usize, usize, usize, usize),
@@ -882,23 +937,28 @@ pub(crate) enum CompoundPart {
     Name(usize, usize),
 }
 
-/// The next token of a merged compound at or after `at` (which the lexer checked: names,
-/// `(`, `)`, `begin NAME` and `end` only), and where it ends.
-pub(crate) fn compound_part(text: &str, at: usize) -> (CompoundPart, usize) {
-    let at = skip_trivia_silently(text, at);
-    match text.as_bytes()[at] {
-        b'(' => (CompoundPart::LParen(at), at + 1),
-        b')' => (CompoundPart::RParen(at), at + 1),
-        b => match word_end(text, at) {
-            (end, true) if b == b'b' => {
-                let head = skip_trivia_silently(text, end);
-                let (head_end, _) = word_end(text, head);
-                (CompoundPart::Begin(at, end, head, head_end), head_end)
-            }
-            (end, true) => (CompoundPart::End(at, end), end),
-            (end, false) => (CompoundPart::Name(at, end), end),
-        },
-    }
+/// The next token of a merged compound, from `tokens` (as [`MergedCompounds`] keeps them:
+/// names, `(`, `)`, `begin NAME` and `end` only), and the tokens after it.
+pub(crate) fn compound_part<'t>(
+    text: &str,
+    tokens: &'t [(u32, u32)],
+) -> (CompoundPart, &'t [(u32, u32)]) {
+    let (start, end) = (tokens[0].0 as usize, tokens[0].1 as usize);
+    let word = &text.as_bytes()[start..end];
+    let part = match word {
+        b"(" => CompoundPart::LParen(start),
+        b")" => CompoundPart::RParen(start),
+        b"begin" => {
+            let (hl, hr) = tokens[1];
+            return (
+                CompoundPart::Begin(start, end, hl as usize, hr as usize),
+                &tokens[2..],
+            );
+        }
+        b"end" => CompoundPart::End(start, end),
+        _ => CompoundPart::Name(start, end),
+    };
+    (part, &tokens[1..])
 }
 
 /// `[+-]?(digits(.digits*)?|.digits)`: signed integers and decimals, no exponent.

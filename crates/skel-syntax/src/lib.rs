@@ -69,9 +69,11 @@ pub fn parse_skeleton(text: &str, file: FileId) -> ParsedSkeleton {
 /// for a caller that parses again and again.
 pub fn parse_skeleton_in(text: &str, file: FileId, mut recycled: SkelTree) -> ParsedSkeleton {
     let recoveries = std::cell::Cell::new(0);
+    let merged = std::cell::RefCell::new(lexer::MergedCompounds::default());
     let comments = std::mem::take(&mut recycled.comments);
-    let mut builder = SkelBuilder::new(text, file, &recoveries, recycled);
+    let mut builder = SkelBuilder::new(text, file, &recoveries, recycled, &merged);
     let mut lexer = Lexer::new(text, file, &recoveries);
+    lexer.merged = Some(&merged);
     lexer.comments = comments;
     lexer.comments.clear();
     let result = generated::skeleton::FileParser::new().parse(&mut builder, lexer.by_ref());
