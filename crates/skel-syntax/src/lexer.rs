@@ -780,7 +780,7 @@ fn classify_ascii(word: &[u8], seen: u8) -> Tok {
             b"end" => Tok::End,
             _ => Tok::Name,
         }
-    } else if seen & LETTER == 0 && is_number(word) {
+    } else if seen == DIGIT || (seen & LETTER == 0 && is_number(word)) {
         Tok::Number
     } else {
         Tok::Bad(BadKind::Word)
@@ -967,15 +967,16 @@ pub fn is_number(text: &[u8]) -> bool {
         Some(b'+' | b'-') => &text[1..],
         _ => text,
     };
-    let (int, frac) = match digits.iter().position(|&b| b == b'.') {
-        Some(i) => (&digits[..i], Some(&digits[i + 1..])),
-        None => (digits, None),
-    };
-    let all_digits = |s: &[u8]| s.iter().all(u8::is_ascii_digit);
-    match frac {
-        None => !int.is_empty() && all_digits(int),
-        Some(frac) => all_digits(int) && all_digits(frac) && (!int.is_empty() || !frac.is_empty()),
+    // One pass: digits and at most one `.`, with at least one digit.
+    let (mut dot, mut digit) = (false, false);
+    for &b in digits {
+        match b {
+            b'0'..=b'9' => digit = true,
+            b'.' if !dot => dot = true,
+            _ => return false,
+        }
     }
+    digit
 }
 
 /// A letter or `_`, then letters, digits and `_`. Letters may be any Unicode letters.
@@ -1053,6 +1054,48 @@ mod tests {
         );
         assert_eq!(lexer.comments.len(), 1);
         assert_eq!(lexer.diagnostics[0].code, Code::NestedCommentOpener);
+    }
+
+    #[test]
+    fn is_number_is_the_grammar_of_numbers() {
+        // The definition, spelled out: `[+-]?(digits(.digits*)?|.digits)`.
+        fn by_definition(text: &[u8]) -> bool {
+            let digits = match text.first() {
+                Some(b'+' | b'-') => &text[1..],
+                _ => text,
+            };
+            let all = |s: &[u8]| s.iter().all(u8::is_ascii_digit);
+            match digits.iter().position(|&b| b == b'.') {
+                None => !digits.is_empty() && all(digits),
+                Some(i) => {
+                    let (int, frac) = (&digits[..i], &digits[i + 1..]);
+                    all(int) && all(frac) && (!int.is_empty() || !frac.is_empty())
+                }
+            }
+        }
+        let alphabet = [b'0', b'7', b'.', b'+', b'-', b'x'];
+        let mut words: Vec<Vec<u8>> = vec![Vec::new()];
+        for _ in 0..5 {
+            let longer: Vec<Vec<u8>> = words
+                .iter()
+                .flat_map(|w| {
+                    alphabet.iter().map(move |&b| {
+                        let mut w = w.clone();
+                        w.push(b);
+                        w
+                    })
+                })
+                .collect();
+            words.extend(longer);
+        }
+        for w in &words {
+            assert_eq!(
+                is_number(w),
+                by_definition(w),
+                "{:?}",
+                String::from_utf8_lossy(w)
+            );
+        }
     }
 
     #[test]
