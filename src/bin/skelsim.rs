@@ -89,6 +89,70 @@ enum Command {
         #[arg(long, value_name = "WHEN", default_value = "auto")]
         color: ColorChoice,
     },
+    /// Draw frames (from `skelsim run`) or a figure's initial pose: SVG, PNG, GIF or APNG.
+    ///
+    /// The output's extension says its format. One frame by default (--frame N); --trace
+    /// overlays the sequence; --animate writes an animated SVG, GIF or APNG; --each writes
+    /// every frame into a folder; --sheet tiles frames into one PNG.
+    Render {
+        /// A frames file (.json) or a figure: a .skel file or a bundled one (human, dragon,
+        /// hand), drawn in its initial pose.
+        input: PathBuf,
+        /// The picture (.svg, .png, .gif, .apng), or a folder with --each.
+        #[arg(short, long, value_name = "FILE")]
+        output: PathBuf,
+        /// Which view, or all four.
+        #[arg(long, default_value = "front")]
+        view: ViewArg,
+        /// The picture's size in pixels.
+        #[arg(long, value_name = "WxH", default_value = "512x512", value_parser = parse_size)]
+        size: (u32, u32),
+        /// The frame to draw.
+        #[arg(long, value_name = "N", default_value_t = 0, conflicts_with_all = ["trace", "animate", "each", "sheet"])]
+        frame: usize,
+        /// Overlay the frames, older ones fainter (every --every'th).
+        #[arg(long, conflicts_with_all = ["animate", "each", "sheet"])]
+        trace: bool,
+        /// An animation: .svg (animated SVG), .gif or .apng.
+        #[arg(long, conflicts_with_all = ["each", "sheet"])]
+        animate: bool,
+        /// Every frame as its own file in the output folder (--each-format).
+        #[arg(long, conflicts_with = "sheet")]
+        each: bool,
+        /// A contact sheet: every --every'th frame tiled, --columns wide, as a PNG.
+        #[arg(long)]
+        sheet: bool,
+        /// With --trace and --sheet: every how many frames.
+        #[arg(long, value_name = "N", default_value_t = 1)]
+        every: usize,
+        /// With --sheet: how many tiles across.
+        #[arg(long, value_name = "N", default_value_t = 6)]
+        columns: usize,
+        /// With --each: svg or png.
+        #[arg(long, value_name = "FORMAT", default_value = "png", value_parser = ["svg", "png"])]
+        each_format: String,
+        /// Joint names beside the joints.
+        #[arg(long)]
+        labels: bool,
+        /// No ground line or grid.
+        #[arg(long)]
+        no_ground: bool,
+        /// No depth cueing in perspective.
+        #[arg(long)]
+        no_depth_cue: bool,
+        /// The perspective camera's eye, x,y,z (default: in front, to the right, above).
+        #[arg(long, value_name = "X,Y,Z", value_parser = parse_point)]
+        eye: Option<[f64; 3]>,
+        /// What the perspective camera looks at, x,y,z (default: the sequence's centre).
+        #[arg(long, value_name = "X,Y,Z", value_parser = parse_point)]
+        target: Option<[f64; 3]>,
+        /// The perspective camera's vertical field of view, degrees.
+        #[arg(long, value_name = "DEGREES", default_value_t = 35.0)]
+        fov: f64,
+        /// Frames per second of animations (default: the frames file's).
+        #[arg(long)]
+        fps: Option<f64>,
+    },
     /// Move a figure by hand: type script statements one at a time, plus show, undo, frames,
     /// save, write, joints, help, quit.
     ///
@@ -112,6 +176,44 @@ enum Command {
         #[arg(long, value_name = "WHEN", default_value = "auto")]
         color: ColorChoice,
     },
+}
+
+/// Which views `render` draws.
+#[derive(Clone, Copy, ValueEnum)]
+enum ViewArg {
+    Front,
+    Side,
+    Top,
+    Perspective,
+    /// Front, side, top and perspective in one picture (the paper's Figure 7).
+    Four,
+}
+
+/// A point `x,y,z`.
+fn parse_point(text: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<f64> = text
+        .split(',')
+        .map(|p| p.trim().parse::<f64>().map_err(|e| format!("`{p}`: {e}")))
+        .collect::<Result<_, _>>()?;
+    match parts[..] {
+        [x, y, z] if parts.iter().all(|v| v.is_finite()) => Ok([x, y, z]),
+        _ => Err("expected three finite numbers, x,y,z".to_string()),
+    }
+}
+
+/// A size `WIDTHxHEIGHT`.
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or("expected WIDTHxHEIGHT, e.g. 512x512")?;
+    let (w, h): (u32, u32) = (
+        w.trim().parse().map_err(|e| format!("width: {e}"))?,
+        h.trim().parse().map_err(|e| format!("height: {e}"))?,
+    );
+    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
+        return Err("width and height are 16 to 8192 pixels".to_string());
+    }
+    Ok((w, h))
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -221,6 +323,72 @@ fn main() {
                 progress: std::io::stderr().is_terminal(),
             };
             skel::sim::run(&command, &mut std::io::stderr().lock())
+        }
+        Command::Render {
+            input,
+            output,
+            view,
+            size,
+            frame,
+            trace,
+            animate,
+            each,
+            sheet,
+            every,
+            columns,
+            each_format,
+            labels,
+            no_ground,
+            no_depth_cue,
+            eye,
+            target,
+            fov,
+            fps,
+        } => {
+            if fps.is_some_and(|f| !(f.is_finite() && f > 0.0)) || !(1.0..=170.0).contains(&fov) {
+                eprintln!("error: --fps must be a positive number and --fov 1 to 170 degrees");
+                std::process::exit(skel::exit::USAGE_OR_IO);
+            }
+            use skel::render::{Mode, RenderCommand, Views};
+            let perspective = skel_render::View::Perspective {
+                eye: eye.map(glam::DVec3::from),
+                target: target.map(glam::DVec3::from),
+                fov,
+            };
+            let command = RenderCommand {
+                input,
+                output,
+                mode: if trace {
+                    Mode::Trace { every }
+                } else if animate {
+                    Mode::Animate
+                } else if each {
+                    Mode::Each
+                } else if sheet {
+                    Mode::Sheet { every, columns }
+                } else {
+                    Mode::Frame(frame)
+                },
+                views: match view {
+                    ViewArg::Front => Views::One(skel_render::View::Front),
+                    ViewArg::Side => Views::One(skel_render::View::Side),
+                    ViewArg::Top => Views::One(skel_render::View::Top),
+                    ViewArg::Perspective => Views::One(perspective),
+                    ViewArg::Four => Views::Four,
+                },
+                width: size.0,
+                height: size.1,
+                style: skel_render::Style {
+                    labels,
+                    ground: !no_ground,
+                    depth_cue: !no_depth_cue,
+                    ..skel_render::Style::default()
+                },
+                fps,
+                each_format,
+                progress: std::io::stderr().is_terminal(),
+            };
+            skel::render::run(&command, &mut std::io::stderr().lock())
         }
         Command::Repl {
             figure,

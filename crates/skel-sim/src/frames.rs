@@ -60,6 +60,32 @@ pub fn joint_infos(figure: &Figure) -> Vec<JointInfo> {
         .collect()
 }
 
+impl Frames {
+    /// Frames of a figure from poses the movement processor made.
+    pub fn from_poses(figure: &Figure, poses: &[Pose], fps: f64) -> Frames {
+        let axes: Vec<usize> = figure.axes.iter().map(|a| a.len()).collect();
+        Frames {
+            format: FORMAT.to_string(),
+            version: VERSION,
+            fps,
+            joints: joint_infos(figure),
+            frames: poses
+                .iter()
+                .map(|pose| FrameData {
+                    positions: pose.positions.iter().map(|p| p.to_array()).collect(),
+                    orientations: pose.frames.iter().map(|q| q.to_array()).collect(),
+                    angles: pose
+                        .angles
+                        .iter()
+                        .zip(&axes)
+                        .map(|(a, &n)| a[..n].to_vec())
+                        .collect(),
+                })
+                .collect(),
+        }
+    }
+}
+
 /// Reads a frames file and checks that it is consistent (every frame has every joint).
 pub fn read_frames(text: &str) -> Result<Frames, String> {
     let frames: Frames = serde_json::from_str(text).map_err(|e| e.to_string())?;
