@@ -4,8 +4,8 @@
 use crate::exit;
 use crate::files::{read, AtomicFile};
 use skel_render::raster;
-use skel_render::scene::{render_parts, Layout};
-use skel_render::{render_frame, render_trace, Style, View};
+use skel_render::scene::{Layout, Renderer};
+use skel_render::{Style, View};
 use skel_report::SourceMap;
 use skel_sim::frames::{read_frames, Frames};
 use std::io::Write;
@@ -132,6 +132,7 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
     let fps = command.fps.unwrap_or(frames.fps).max(0.01);
     let title = format!("skel: {}", command.input.display());
     let style = &command.style;
+    let renderer = Renderer::new(&frames, &layout, style);
     let count = frames.frames.len();
     let bar = (command.progress && count >= 50 && command.mode != Mode::Frame(0)).then(|| {
         let bar = indicatif::ProgressBar::new(count as u64);
@@ -157,7 +158,7 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
             let written = raster::par_map(
                 count,
                 |i| -> Result<(), String> {
-                    let picture = render_frame(&frames, i, &layout, style);
+                    let picture = renderer.frame(i);
                     let path = command.output.join(format!("frame-{i:0digits$}.{ext}"));
                     let bytes = match ext {
                         "svg" => skel_render::svg::to_svg(&picture, &title).into_bytes(),
@@ -187,7 +188,7 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
                         count - 1
                     ));
                 }
-                let picture = render_frame(&frames, *i, &layout, style);
+                let picture = renderer.frame(*i);
                 if kind == "svg" {
                     skel_render::svg::to_svg(&picture, &title).into_bytes()
                 } else {
@@ -195,7 +196,7 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
                 }
             }
             (Mode::Trace { every }, "svg" | "png") => {
-                let picture = render_trace(&frames, *every, &layout, style);
+                let picture = renderer.trace(*every);
                 if kind == "svg" {
                     skel_render::svg::to_svg(&picture, &title).into_bytes()
                 } else {
@@ -203,15 +204,12 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
                 }
             }
             (Mode::Animate, "svg") => {
-                let (shared, per_frame) = render_parts(&frames, &layout, style);
-                skel_render::svg::to_animated_svg(&shared, &per_frame, fps, &title).into_bytes()
+                let per_frame: Vec<_> = (0..count).map(|i| renderer.figure_only(i)).collect();
+                skel_render::svg::to_animated_svg(renderer.shared(), &per_frame, fps, &title)
+                    .into_bytes()
             }
             (Mode::Animate, "gif" | "apng") => {
-                let pixmaps = raster::rasterize_all(
-                    count,
-                    |i| render_frame(&frames, i, &layout, style),
-                    &tick,
-                );
+                let pixmaps = raster::rasterize_all(count, |i| renderer.frame(i), &tick);
                 if kind == "gif" {
                     raster::gif(&pixmaps, fps)?
                 } else {
@@ -220,11 +218,8 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
             }
             (Mode::Sheet { every, columns }, "png") => {
                 let shown: Vec<usize> = (0..count).step_by((*every).max(1)).collect();
-                let pixmaps = raster::rasterize_all(
-                    shown.len(),
-                    |k| render_frame(&frames, shown[k], &layout, style),
-                    &tick,
-                );
+                let pixmaps =
+                    raster::rasterize_all(shown.len(), |k| renderer.frame(shown[k]), &tick);
                 let tiles: Vec<(usize, _)> = shown.into_iter().zip(pixmaps).collect();
                 raster::contact_sheet(&tiles, *columns, style.background)
                     .encode_png()

@@ -204,65 +204,128 @@ pub fn segments(frames: &Frames) -> Vec<(usize, usize)> {
         .collect()
 }
 
-/// One frame of a sequence, in every view of the layout.
-pub fn render_frame(frames: &Frames, index: usize, layout: &Layout, style: &Style) -> Picture {
-    let cams = cameras(layout, frames);
-    let mut picture = blank(layout, style);
-    let segs = segments(frames);
-    for (cell, cam) in layout.cells.iter().zip(&cams) {
-        decorate(&mut picture, cell, cam, frames, layout, style);
-        draw_pose(
-            &mut picture,
-            cam,
-            frames,
-            &segs,
-            index,
-            style,
-            1.0,
-            style.labels,
-        );
-    }
-    picture
+/// Draws one sequence in one layout and style. The framing (one fit for the whole
+/// sequence), the segments and the ground are worked out once, so each frame costs only
+/// its own figure.
+pub struct Renderer<'a> {
+    frames: &'a Frames,
+    layout: Layout,
+    style: Style,
+    cams: Vec<Camera>,
+    segs: Vec<(usize, usize)>,
+    /// The background, the ground and the cells' names and borders.
+    shared: Picture,
 }
 
-/// Every `every`-th frame of a sequence overlaid, older frames fainter (the paper's trace
-/// mode, its Figure 5), in every view of the layout. The last frame is always drawn.
-pub fn render_trace(frames: &Frames, every: usize, layout: &Layout, style: &Style) -> Picture {
-    let cams = cameras(layout, frames);
-    let mut picture = blank(layout, style);
-    let segs = segments(frames);
-    let n = frames.frames.len();
-    let mut shown: Vec<usize> = (0..n).step_by(every.max(1)).collect();
-    if n > 0 && shown.last() != Some(&(n - 1)) {
-        shown.push(n - 1);
+impl<'a> Renderer<'a> {
+    pub fn new(frames: &'a Frames, layout: &Layout, style: &Style) -> Renderer<'a> {
+        let cams = cameras(layout, frames);
+        let bounds = sequence_bounds(frames);
+        let ground = ground_height(frames);
+        let mut shared = blank(layout, style);
+        for (cell, cam) in layout.cells.iter().zip(&cams) {
+            decorate(&mut shared, cell, cam, bounds, ground, layout, style);
+        }
+        Renderer {
+            frames,
+            layout: layout.clone(),
+            style: style.clone(),
+            cams,
+            segs: segments(frames),
+            shared,
+        }
     }
-    let trace_style = Style {
-        line_width: (style.line_width * 0.6).max(0.5),
-        joint_radius: style.joint_radius * 0.5,
-        ..style.clone()
-    };
-    for (cell, cam) in layout.cells.iter().zip(&cams) {
-        decorate(&mut picture, cell, cam, frames, layout, style);
-        for (k, &f) in shown.iter().enumerate() {
-            let age = if shown.len() > 1 {
-                k as f64 / (shown.len() - 1) as f64
-            } else {
-                1.0
-            };
-            let last = k + 1 == shown.len();
+
+    pub fn frames(&self) -> usize {
+        self.frames.frames.len()
+    }
+
+    /// Frame `index`, in every view of the layout.
+    pub fn frame(&self, index: usize) -> Picture {
+        let mut picture = self.shared.clone();
+        self.pose_into(&mut picture.prims, index);
+        picture
+    }
+
+    /// Only frame `index`'s figure, without what every frame shares ([`Renderer::shared`]).
+    pub fn figure_only(&self, index: usize) -> Vec<Prim> {
+        let mut prims = Vec::new();
+        self.pose_into(&mut prims, index);
+        prims
+    }
+
+    /// What every frame shares: the background, the ground, the cells' names.
+    pub fn shared(&self) -> &Picture {
+        &self.shared
+    }
+
+    fn pose_into(&self, prims: &mut Vec<Prim>, index: usize) {
+        for cam in &self.cams {
             draw_pose(
-                &mut picture,
+                prims,
                 cam,
-                frames,
-                &segs,
-                f,
-                if last { style } else { &trace_style },
-                0.12 + 0.88 * age,
-                last && style.labels,
+                self.frames,
+                &self.segs,
+                index,
+                &self.style,
+                1.0,
+                self.style.labels,
             );
         }
     }
-    picture
+
+    /// Every `every`-th frame overlaid, older frames fainter (the paper's trace mode, its
+    /// Figure 5). The last frame is always drawn, at full strength.
+    pub fn trace(&self, every: usize) -> Picture {
+        let mut picture = self.shared.clone();
+        let n = self.frames();
+        let mut shown: Vec<usize> = (0..n).step_by(every.max(1)).collect();
+        if n > 0 && shown.last() != Some(&(n - 1)) {
+            shown.push(n - 1);
+        }
+        let style = &self.style;
+        let faint = Style {
+            line_width: (style.line_width * 0.6).max(0.5),
+            joint_radius: style.joint_radius * 0.5,
+            ..style.clone()
+        };
+        for cam in &self.cams {
+            for (k, &f) in shown.iter().enumerate() {
+                let age = if shown.len() > 1 {
+                    k as f64 / (shown.len() - 1) as f64
+                } else {
+                    1.0
+                };
+                let last = k + 1 == shown.len();
+                draw_pose(
+                    &mut picture.prims,
+                    cam,
+                    self.frames,
+                    &self.segs,
+                    f,
+                    if last { style } else { &faint },
+                    0.12 + 0.88 * age,
+                    last && style.labels,
+                );
+            }
+        }
+        picture
+    }
+
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+}
+
+/// One frame of a sequence, in every view of the layout (for many frames, make a
+/// [`Renderer`] once).
+pub fn render_frame(frames: &Frames, index: usize, layout: &Layout, style: &Style) -> Picture {
+    Renderer::new(frames, layout, style).frame(index)
+}
+
+/// The trace of a sequence: see [`Renderer::trace`].
+pub fn render_trace(frames: &Frames, every: usize, layout: &Layout, style: &Style) -> Picture {
+    Renderer::new(frames, layout, style).trace(every)
 }
 
 fn blank(layout: &Layout, style: &Style) -> Picture {
@@ -296,14 +359,13 @@ fn decorate(
     picture: &mut Picture,
     cell: &(View, DVec2, f64, f64),
     cam: &Camera,
-    frames: &Frames,
+    bounds: Bounds,
+    ground: f64,
     layout: &Layout,
     style: &Style,
 ) {
     let (view, origin, w, h) = *cell;
     if style.ground {
-        let bounds = sequence_bounds(frames);
-        let ground = ground_height(frames);
         let extent = bounds.size().x.max(bounds.size().z);
         let step = nice_step(extent * 1.5);
         let grid_lines = |lo: f64, hi: f64| {
@@ -408,7 +470,7 @@ fn decorate(
 /// One pose: segments far to near (so near ones paint over), then joints, then labels.
 #[allow(clippy::too_many_arguments)]
 fn draw_pose(
-    picture: &mut Picture,
+    prims: &mut Vec<Prim>,
     cam: &Camera,
     frames: &Frames,
     segs: &[(usize, usize)],
@@ -444,7 +506,7 @@ fn draw_pose(
     order.sort_by(|x, y| y.0.total_cmp(&x.0));
     for (depth, a, b) in order {
         let c = cue(depth);
-        picture.prims.push(Prim::Line {
+        prims.push(Prim::Line {
             a: projected[a].0,
             b: projected[b].0,
             width: style.line_width * c,
@@ -456,7 +518,7 @@ fn draw_pose(
             // The top node is a reference point: no dot.
             if ok && frames.joints[j].parent.is_some() {
                 let c = cue(depth);
-                picture.prims.push(Prim::Dot {
+                prims.push(Prim::Dot {
                     centre: q,
                     radius: style.joint_radius * c,
                     color: style.joint.with_alpha(opacity * c),
@@ -467,7 +529,7 @@ fn draw_pose(
     if labels {
         for (j, &(q, _, ok)) in projected.iter().enumerate() {
             if ok {
-                picture.prims.push(Prim::Text {
+                prims.push(Prim::Text {
                     at: q + DVec2::new(style.joint_radius + 3.0, -3.0),
                     text: frames.joints[j].name.clone(),
                     size: 10.0,
@@ -482,29 +544,9 @@ fn draw_pose(
 /// A sequence split for animation: what every frame shares (background, ground, cell
 /// names) and each frame's own figure.
 pub fn render_parts(frames: &Frames, layout: &Layout, style: &Style) -> (Picture, Vec<Vec<Prim>>) {
-    let cams = cameras(layout, frames);
-    let mut shared = blank(layout, style);
-    for (cell, cam) in layout.cells.iter().zip(&cams) {
-        decorate(&mut shared, cell, cam, frames, layout, style);
-    }
-    let segs = segments(frames);
-    let per_frame = (0..frames.frames.len())
-        .map(|f| {
-            let mut picture = blank(layout, style);
-            for cam in &cams {
-                draw_pose(
-                    &mut picture,
-                    cam,
-                    frames,
-                    &segs,
-                    f,
-                    style,
-                    1.0,
-                    style.labels,
-                );
-            }
-            picture.prims
-        })
+    let renderer = Renderer::new(frames, layout, style);
+    let per_frame = (0..renderer.frames())
+        .map(|f| renderer.figure_only(f))
         .collect();
-    (shared, per_frame)
+    (renderer.shared().clone(), per_frame)
 }
