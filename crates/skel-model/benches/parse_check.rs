@@ -5,11 +5,16 @@
 //!
 //! - `parse_check/N`: `skel_model::check_skeleton` (parse and check), throughput in joints
 //!   for N = 1k, 10k, 100k, 1M; `parse_check_bytes/N`: the same in bytes of `.skel` text;
+//! - `parse_check_reuse/N`: `skel_model::check_skeleton_with`, the same parse and check with
+//!   one `CheckBuffers` kept across the iterations, as a program that checks again and again
+//!   keeps it (the syntax tree's and the checker's working memory; the figure is new each
+//!   time);
 //! - `parse_only/N`: `skel_syntax::parse_skeleton` alone;
 //! - `peers/…/N` for N = 10k and 100k: the same hierarchy as BVH read by `bvh_anim`
 //!   (`from_str`, `from_bytes`), and as nested JSON read by `serde_json` (into a
-//!   `serde_json::Value`, and into a derived struct), next to `skel_check` on the same tree;
-//!   throughput in joints, so the ns/joint compare directly.
+//!   `serde_json::Value`, and into a derived struct), next to `skel_check` (and
+//!   `skel_check_reuse`) on the same tree; throughput in joints, so the ns/joint compare
+//!   directly.
 //!
 //! The requirement: at least 2 million joints per second for parse + check, and five times
 //! faster per joint than both peers. Every input is verified once, outside the timed loops:
@@ -83,6 +88,12 @@ fn verify(input: &Input) {
     assert_eq!(checked.figure.len(), input.joints);
     let parsed = skel_syntax::parse_skeleton(&input.skel, FileId(0));
     assert!(parsed.diagnostics.is_empty());
+    let mut buffers = skel_model::CheckBuffers::default();
+    for _ in 0..2 {
+        let again = skel_model::check_skeleton_with(&mut buffers, &input.skel, FileId(0));
+        assert!(again.diagnostics.is_empty());
+        assert_eq!(again.figure.parent, checked.figure.parent);
+    }
     if let Some(bvh) = &input.bvh {
         let parsed = bvh_anim::from_str(bvh).expect("bvh_anim reads the BVH");
         assert_eq!(parsed.joints().count(), input.joints);
@@ -149,6 +160,21 @@ fn parse_check(c: &mut Criterion) {
     }
     group.finish();
 
+    let mut group = c.benchmark_group("parse_check_reuse");
+    for input in inputs() {
+        configure(&mut group, input.joints);
+        group.throughput(Throughput::Elements(input.joints as u64));
+        let mut buffers = skel_model::CheckBuffers::default();
+        group.bench_with_input(
+            BenchmarkId::from_parameter(input.joints - 1),
+            &input.skel,
+            |b, text| {
+                b.iter(|| skel_model::check_skeleton_with(&mut buffers, black_box(text), FileId(0)))
+            },
+        );
+    }
+    group.finish();
+
     let mut group = c.benchmark_group("parse_check_bytes");
     for input in inputs() {
         configure(&mut group, input.joints);
@@ -188,6 +214,14 @@ fn peers(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("skel_check", n), &input.skel, |b, text| {
             b.iter(|| skel_model::check_skeleton(black_box(text), FileId(0)))
         });
+        let mut buffers = skel_model::CheckBuffers::default();
+        group.bench_with_input(
+            BenchmarkId::new("skel_check_reuse", n),
+            &input.skel,
+            |b, text| {
+                b.iter(|| skel_model::check_skeleton_with(&mut buffers, black_box(text), FileId(0)))
+            },
+        );
         group.bench_with_input(BenchmarkId::new("bvh_anim_from_str", n), bvh, |b, text| {
             b.iter(|| bvh_anim::from_str(black_box(text)).unwrap())
         });
