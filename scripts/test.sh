@@ -6,3 +6,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo test --workspace
 bash scripts/test-editors.sh
+bash scripts/test-player.sh

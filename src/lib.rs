@@ -5,6 +5,7 @@
 pub mod check;
 pub mod files;
 pub mod fmt;
+pub mod play;
 pub mod render;
 pub mod repl;
 pub mod sim;

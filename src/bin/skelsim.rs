@@ -176,6 +176,36 @@ enum Command {
         #[arg(long, value_name = "WHEN", default_value = "auto")]
         color: ColorChoice,
     },
+    /// Make a player for frames (from `skelsim run`): one self-contained HTML page that plays
+    /// them in a browser, forward and back, in four views, with trace, orbit and hover.
+    ///
+    /// Exit status: 0 done, 1 the input is not a frames file, 2 usage or I/O problems.
+    /// With --serve it runs until stopped.
+    Play {
+        /// A skel-frames JSON file (`skelsim run -o FILE.json`); `-` reads stdin.
+        input: PathBuf,
+        /// Where to write the page; `-` is stdout. Required unless --serve.
+        #[arg(short, long, value_name = "FILE", required_unless_present = "serve")]
+        output: Option<PathBuf>,
+        /// Serve the page on 127.0.0.1 (the URL is printed) until stopped.
+        #[arg(long)]
+        serve: bool,
+        /// The port to serve on; 0 picks a free one.
+        #[arg(long, value_name = "N", default_value_t = 0)]
+        port: u16,
+        /// Open the page (or the served URL) in a browser: `auto` only on a terminal with a
+        /// desktop.
+        #[arg(long, value_name = "WHEN", default_value = "auto")]
+        open_browser: OpenBrowserArg,
+    },
+}
+
+/// When `play` opens a browser.
+#[derive(Clone, Copy, ValueEnum)]
+enum OpenBrowserArg {
+    Auto,
+    Yes,
+    No,
 }
 
 /// Which views `render` draws.
@@ -444,6 +474,30 @@ fn main() {
             let stdout = std::io::stdout();
             let stderr = std::io::stderr();
             skel::check::run(&options, &mut stdout.lock(), &mut stderr.lock())
+        }
+        Command::Play {
+            input,
+            output,
+            serve,
+            port,
+            open_browser,
+        } => {
+            let command = skel::play::PlayCommand {
+                input,
+                output,
+                serve,
+                port,
+                open_browser: match open_browser {
+                    OpenBrowserArg::Auto => skel::play::OpenBrowser::Auto,
+                    OpenBrowserArg::Yes => skel::play::OpenBrowser::Yes,
+                    OpenBrowserArg::No => skel::play::OpenBrowser::No,
+                },
+            };
+            skel::play::run(
+                &command,
+                &mut std::io::stdout().lock(),
+                &mut std::io::stderr().lock(),
+            )
         }
     };
     std::process::exit(code);

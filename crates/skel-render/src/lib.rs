@@ -11,6 +11,7 @@
 //! - No I/O: the programs write the files.
 
 pub mod camera;
+pub mod player;
 pub mod raster;
 pub mod scene;
 pub mod svg;
