@@ -199,7 +199,7 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
             let file = writer.into_inner().map_err(|e| e.into_error())?;
             // Only a clean run replaces the output.
             let clean =
-                !d.iter().any(Diagnostic::is_error) && !(command.deny_warnings && !d.is_empty());
+                !d.iter().any(Diagnostic::is_error) && (!command.deny_warnings || d.is_empty());
             if clean {
                 file.commit(None)?;
             }

@@ -117,7 +117,6 @@ enum Kind {
         up: DVec3,
         forward: DVec3,
         tan_half: f64,
-        aspect: f64,
     },
 }
 
@@ -149,7 +148,6 @@ impl Camera {
                     up: right.cross(forward),
                     forward,
                     tan_half: (fov.clamp(1.0, 170.0).to_radians() * 0.5).tan(),
-                    aspect: (width / height).max(1e-6),
                 }
             }
         };
@@ -198,13 +196,14 @@ impl Camera {
                 up,
                 forward,
                 tan_half,
-                aspect,
             } => {
                 let d = p - eye;
                 let z = d.dot(forward).max(1e-9);
                 (
                     DVec2::new(
-                        d.dot(right) / (z * tan_half * aspect),
+                        // Square pixels: x and y share one scale, which the fit chooses for
+                        // the cell's shape, so the aspect ratio must not divide x again.
+                        d.dot(right) / (z * tan_half),
                         d.dot(up) / (z * tan_half),
                     ),
                     d.length(),
@@ -310,5 +309,27 @@ mod tests {
         let (_, near) = cam.project(DVec3::new(0.0, 1.0, 0.5));
         let (_, far) = cam.project(DVec3::new(0.0, 1.0, -0.5));
         assert!(cam.nearness(near) > cam.nearness(far));
+    }
+
+    #[test]
+    fn perspective_keeps_proportions_in_a_wide_cell() {
+        // A unit square facing the camera head-on is as wide as it is high on screen, in a
+        // square picture and in a wide one.
+        let square = Bounds {
+            min: DVec3::new(-0.5, -0.5, 0.0),
+            max: DVec3::new(0.5, 0.5, 0.0),
+        };
+        for (w, h) in [(100.0, 100.0), (300.0, 100.0)] {
+            let view = View::Perspective {
+                eye: Some(DVec3::new(0.0, 0.0, 5.0)),
+                target: Some(DVec3::ZERO),
+                fov: 30.0,
+            };
+            let cam = Camera::fit(view, square, DVec2::ZERO, w, h);
+            let (a, _) = cam.project(DVec3::new(-0.5, -0.5, 0.0));
+            let (b, _) = cam.project(DVec3::new(0.5, 0.5, 0.0));
+            let (dx, dy) = ((b.x - a.x).abs(), (b.y - a.y).abs());
+            assert!((dx - dy).abs() < 1e-9, "{w}x{h}: {dx} wide, {dy} high");
+        }
     }
 }
