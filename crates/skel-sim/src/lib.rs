@@ -31,6 +31,7 @@ pub use processor::{Limit, LimitKind, Outcome, Pose, Processor, Refusal, Request
 pub mod motor;
 pub mod run;
 pub mod script;
+pub mod walk;
 
 pub use run::{run_program, FrameSink, RunOptions};
 pub use script::{check_script, Op, Program, ScriptOptions};

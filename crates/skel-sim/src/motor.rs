@@ -104,6 +104,8 @@ pub struct Spec {
     /// Figure-dependent checks the parameters' kinds cannot express.
     pub validate: fn(&Call, &Figure) -> Result<(), String>,
     pub start: fn(&Call, &Processor) -> Box<dyn MotorRun>,
+    /// How many frames a call makes without `over` (None: one).
+    pub frames: Option<fn(&Call, &Figure) -> u32>,
 }
 
 /// Programs are equal when their names are: there is one spec per name.
@@ -139,7 +141,7 @@ impl std::fmt::Debug for dyn MotorRun {
 }
 
 /// Every motor program, by name.
-pub static PROGRAMS: &[&Spec] = &[&KNEEBEND];
+pub static PROGRAMS: &[&Spec] = &[&KNEEBEND, &crate::walk::WALK, &crate::walk::TRIPOD];
 
 pub fn find(name: &str) -> Option<&'static Spec> {
     PROGRAMS.iter().copied().find(|p| p.name == name)
@@ -185,6 +187,7 @@ pub static KNEEBEND: Spec = Spec {
     ],
     validate: validate_kneebend,
     start: start_kneebend,
+    frames: None,
 };
 
 /// The axis of a knee bend: the sagittal one, about which the knees flex.

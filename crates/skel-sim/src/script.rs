@@ -653,7 +653,7 @@ impl<'a> Checker<'a> {
         if !ok {
             return None;
         }
-        let call = Call {
+        let mut call = Call {
             spec,
             args,
             frames: frames?,
@@ -671,6 +671,11 @@ impl<'a> Checker<'a> {
                 .with_help(format!("`{}` takes: {}", spec.name, spec.usage())),
             );
             return None;
+        }
+        if over_at.is_none() {
+            if let Some(frames) = spec.frames {
+                call.frames = frames(&call, self.figure);
+            }
         }
         Some(Op::Call {
             call,
