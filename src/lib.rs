@@ -9,6 +9,7 @@ pub mod play;
 pub mod render;
 pub mod repl;
 pub mod sim;
+pub mod walk;
 
 /// The bundled figures, embedded so that `skelsim check` with no paths has something to check
 /// on a fresh machine (and so the binary works outside the repository).

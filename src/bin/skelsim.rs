@@ -176,6 +176,48 @@ enum Command {
         #[arg(long, value_name = "WHEN", default_value = "auto")]
         color: ColorChoice,
     },
+    /// Walk a figure: the walk motor program (docs/walking.md) writes the frames, and
+    /// optionally the player page and a trace picture like the paper's Figure 5.
+    ///
+    /// Exit status: 0 done, 1 errors in the figure or the walk, 2 usage or I/O problems.
+    Walk {
+        /// The figure: a .skel file or a bundled one (human, dragon).
+        #[arg(default_value = "human")]
+        figure: PathBuf,
+        /// Where to write the frames (skel-frames JSON).
+        #[arg(short, long, value_name = "FILE", default_value = "walk.json")]
+        output: PathBuf,
+        /// The figure's coordinate file, if not the .coords beside it.
+        #[arg(long, value_name = "FILE")]
+        coords: Option<PathBuf>,
+        /// `walk` (two legs) or `tripod` (six); by default `tripod` for the dragon.
+        #[arg(long, value_name = "PROGRAM")]
+        program: Option<String>,
+        /// How many steps.
+        #[arg(long, default_value_t = 8)]
+        steps: u32,
+        /// Step length in the figure's units (default 0.76 x the leg length).
+        #[arg(long)]
+        stride: Option<f64>,
+        /// Steps per minute (default from the stride, Boulic et al. 1990).
+        #[arg(long)]
+        cadence: Option<f64>,
+        /// Frames per second.
+        #[arg(long, default_value_t = 30.0)]
+        fps: f64,
+        /// Fit the walk into this many frames (the paper's sequence has 88).
+        #[arg(long, value_name = "N")]
+        frames: Option<u32>,
+        /// Also write the player page (skelsim play) here.
+        #[arg(long, value_name = "FILE.html")]
+        player: Option<PathBuf>,
+        /// Also write a side-view trace picture here (.svg or .png).
+        #[arg(long, value_name = "FILE")]
+        trace: Option<PathBuf>,
+        /// A request shortened by a constraint is an error.
+        #[arg(long)]
+        strict: bool,
+    },
     /// Make a player for frames (from `skelsim run`): one self-contained HTML page that plays
     /// them in a browser, forward and back, in four views, with trace, orbit and hover.
     ///
@@ -474,6 +516,40 @@ fn main() {
             let stdout = std::io::stdout();
             let stderr = std::io::stderr();
             skel::check::run(&options, &mut stdout.lock(), &mut stderr.lock())
+        }
+        Command::Walk {
+            figure,
+            output,
+            coords,
+            program,
+            steps,
+            stride,
+            cadence,
+            fps,
+            frames,
+            player,
+            trace,
+            strict,
+        } => {
+            let command = skel::walk::WalkCommand {
+                figure,
+                coords,
+                output,
+                program,
+                steps,
+                stride,
+                cadence,
+                fps,
+                frames,
+                player,
+                trace,
+                strict,
+                message_format: message_format(
+                    MessageFormat::Human,
+                    colour(ColorChoice::Auto, std::io::stderr().is_terminal()),
+                ),
+            };
+            skel::walk::run(&command, &mut std::io::stderr().lock())
         }
         Command::Play {
             input,

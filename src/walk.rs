@@ -1,0 +1,114 @@
+//! `skelsim walk`: the walk motor program on a figure, its frames, and optionally the player
+//! page and a trace picture like the paper's Figure 5 (docs/walking.md).
+
+use crate::play::{OpenBrowser, PlayCommand};
+use crate::render::{Mode, RenderCommand, Views};
+use crate::sim::{FramesFormat, RunCommand};
+use skel_report::Format;
+use std::io::Write;
+use std::path::PathBuf;
+
+#[derive(Clone, Debug)]
+pub struct WalkCommand {
+    pub figure: PathBuf,
+    pub coords: Option<PathBuf>,
+    pub output: PathBuf,
+    /// `walk` (a biped) or `tripod` (six legs); `None` picks by the figure's joint names.
+    pub program: Option<String>,
+    pub steps: u32,
+    pub stride: Option<f64>,
+    pub cadence: Option<f64>,
+    pub fps: f64,
+    /// Frames in all (stretches the walk's timing to fit), as the paper's 88.
+    pub frames: Option<u32>,
+    pub player: Option<PathBuf>,
+    pub trace: Option<PathBuf>,
+    pub strict: bool,
+    pub message_format: Format,
+}
+
+/// The script line a command asks for.
+pub fn script(command: &WalkCommand, program: &str) -> String {
+    let mut s = format!("{program} steps {} fps {}", command.steps, command.fps);
+    if let Some(v) = command.stride {
+        s.push_str(&format!(" stride {v}"));
+    }
+    if let Some(v) = command.cadence {
+        s.push_str(&format!(" cadence {v}"));
+    }
+    if let Some(n) = command.frames {
+        s.push_str(&format!(" over {n}"));
+    }
+    s.push('\n');
+    s
+}
+
+pub fn run(command: &WalkCommand, err: &mut dyn Write) -> i32 {
+    let program = command.program.clone().unwrap_or_else(|| {
+        let name = command.figure.to_string_lossy();
+        if name.contains("dragon") {
+            "tripod".to_string()
+        } else {
+            "walk".to_string()
+        }
+    });
+    let text = script(command, &program);
+    let dir = std::env::temp_dir().join(format!("skelsim-walk-{}", std::process::id()));
+    if let Err(e) = std::fs::create_dir_all(&dir) {
+        let _ = writeln!(err, "error: cannot create `{}`: {e}", dir.display());
+        return crate::exit::USAGE_OR_IO;
+    }
+    let path = dir.join(format!("{program}.moves"));
+    if let Err(e) = std::fs::write(&path, &text) {
+        let _ = writeln!(err, "error: cannot write `{}`: {e}", path.display());
+        return crate::exit::USAGE_OR_IO;
+    }
+    let run = RunCommand {
+        figure: command.figure.clone(),
+        coords: command.coords.clone(),
+        script: path.clone(),
+        output: Some(command.output.clone()),
+        frames_format: FramesFormat::Json,
+        fps: command.fps,
+        strict: command.strict,
+        deny_warnings: false,
+        max_frames: 100_000,
+        message_format: command.message_format,
+        progress: false,
+    };
+    let code = crate::sim::run(&run, err);
+    let _ = std::fs::remove_dir_all(&dir);
+    if code != 0 {
+        return code;
+    }
+    if let Some(trace) = &command.trace {
+        let render = RenderCommand {
+            input: command.output.clone(),
+            output: trace.clone(),
+            mode: Mode::Trace { every: 4 },
+            views: Views::One(skel_render::View::Side),
+            width: 1600,
+            height: 500,
+            style: skel_render::Style::default(),
+            fps: None,
+            each_format: "svg".to_string(),
+            progress: false,
+        };
+        let code = crate::render::run(&render, err);
+        if code != 0 {
+            return code;
+        }
+    }
+    if let Some(player) = &command.player {
+        let play = PlayCommand {
+            input: command.output.clone(),
+            output: Some(player.clone()),
+            serve: false,
+            port: 0,
+            open_browser: OpenBrowser::No,
+        };
+        let mut out = std::io::sink();
+        return crate::play::run(&play, &mut out, err);
+    }
+    0
+}
