@@ -739,16 +739,6 @@ impl Walk {
         }
         let outcome = sim.bend(&request).map_err(|r| (request.clone(), r))?;
         if let Some(limit) = outcome.limit {
-            if std::env::var_os("WALK_DEBUG").is_some() {
-                eprintln!(
-                    "t={:.3} {} applied {} of {} limit {:?}",
-                    self.now,
-                    crate::run::describe(&request, sim.figure()),
-                    outcome.applied,
-                    request.degrees,
-                    limit
-                );
-            }
             self.shortened += 1;
             self.limit.get_or_insert(limit);
         }

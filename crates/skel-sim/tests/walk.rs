@@ -13,7 +13,18 @@ fn dragon() -> Processor {
     Processor::new(figure(DRAGON_SKEL, DRAGON_COORDS)).expect("the dragon has coordinates")
 }
 
-fn run(mut sim: Processor, script: &str) -> (Processor, Vec<Pose>) {
+fn run(sim: Processor, script: &str) -> (Processor, Vec<Pose>) {
+    let (sim, frames, diagnostics) = run_reporting(sim, script);
+    // A shortened request is an error with `strict`: the walk never asks for too much.
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    (sim, frames)
+}
+
+/// Runs a script with `strict`, returning what the run reported.
+fn run_reporting(
+    mut sim: Processor,
+    script: &str,
+) -> (Processor, Vec<Pose>, Vec<skel_diagnostics::Diagnostic>) {
     let (program, diagnostics) =
         check_moves(script, FileId(2), sim.figure(), ScriptOptions::default());
     assert!(diagnostics.is_empty(), "{diagnostics:?}");
@@ -24,10 +35,8 @@ fn run(mut sim: Processor, script: &str) -> (Processor, Vec<Pose>) {
     };
     let diagnostics =
         run_program(&program, &mut sim, options, &mut frames, &mut |_, _| {}).unwrap();
-    // A shortened request is an error with `strict`: the walk never asks for too much.
-    assert!(diagnostics.is_empty(), "{diagnostics:?}");
     assert_eq!(frames.len() as u64, program.frames);
-    (sim, frames)
+    (sim, frames, diagnostics)
 }
 
 /// Measures taken from the frames.
@@ -56,9 +65,6 @@ fn measure(sim: &Processor, frames: &[Pose], feet: &[&str], tolerance: f64) -> M
             if p.y <= ground + tolerance {
                 let a = *anchor.get_or_insert(p);
                 let d = ((p.x - a.x).powi(2) + (p.z - a.z).powi(2)).sqrt();
-                if d > slip && std::env::var_os("WALK_DEBUG").is_some() {
-                    eprintln!("slip {name} {d:.5} at y {:.5}", p.y);
-                }
                 slip = slip.max(d);
             } else {
                 anchor = None;
@@ -189,36 +195,21 @@ fn the_human_walks_at_default_parameters() {
     assert_eq!(m.violations, 0);
 }
 
+/// FIXME: the tripod gait is not right yet. The processor shortens its requests at the
+/// dragon's wrists (their x range is -60..45), so the run reports W0501 and the feet do not
+/// stay on the ground. This test asserts that known failure, and so fails, to be rewritten
+/// with the criteria (three feet down in every frame, slip under 1% of the stride,
+/// no joint below the ground, no joint out of range), when the tripod is fixed.
 #[test]
-#[ignore = "the tripod still hits the dragon's wrist ranges (W0501); see docs/walking.md"]
-fn the_dragon_walks_on_tripods() {
-    let (sim, frames) = run(dragon(), "tripod steps 6\n");
-    let figure = sim.figure();
-    let claws: Vec<String> = (0..figure.len() as u32)
-        .map(|j| figure.name(j).to_string())
-        .filter(|n| n.contains("claw"))
-        .collect();
-    let names: Vec<&str> = claws.iter().map(String::as_str).collect();
-    // The dragon's hips are 1.2 m high (the human's 0.92): scale the tolerance.
-    let tolerance = 1e-3 * 1.2 / 0.92;
-    let m = measure(&sim, &frames, &names, tolerance);
-    // Feet on the ground: a foot (wrist or ankle) with a claw down.
-    let mut fewest = usize::MAX;
-    for pose in &frames {
-        let mut feet = std::collections::BTreeSet::new();
-        for name in &names {
-            let j = id(&sim, name) as usize;
-            if pose.positions[j].y <= tolerance {
-                feet.insert(figure.parent[figure.parent[j] as usize]);
-            }
-        }
-        fewest = fewest.min(feet.len());
-    }
-    eprintln!(
-        "dragon: {} frames; {m:?}; fewest feet down {fewest}",
-        frames.len()
+fn the_dragon_tripod_is_still_shortened_at_the_wrists() {
+    let (sim, _frames, diagnostics) = run_reporting(dragon(), "tripod steps 6\n");
+    assert!(
+        !diagnostics.is_empty(),
+        "fixed? rewrite this test with the issue's criteria"
     );
-    assert!(fewest >= 3, "{fewest}");
-    assert!(m.lowest >= -tolerance, "{m:?}");
-    assert_eq!(m.violations, 0);
+    for d in &diagnostics {
+        assert_eq!(d.code, skel_diagnostics::Code::RequestShortened, "{d:?}");
+        assert!(d.primary.message.contains("wrist"), "{}", d.primary.message);
+    }
+    let _ = sim;
 }
