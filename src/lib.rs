@@ -12,24 +12,9 @@ pub mod sim;
 pub mod walk;
 
 /// The bundled figures, embedded so that `skelsim check` with no paths has something to check
-/// on a fresh machine (and so the binary works outside the repository).
-pub const BUNDLED: &[(&str, &str, &str)] = &[
-    (
-        "human",
-        include_str!("../skeletons/human.skel"),
-        include_str!("../skeletons/human.coords"),
-    ),
-    (
-        "dragon",
-        include_str!("../skeletons/dragon.skel"),
-        include_str!("../skeletons/dragon.coords"),
-    ),
-    (
-        "hand",
-        include_str!("../skeletons/hand.skel"),
-        include_str!("../skeletons/hand.coords"),
-    ),
-];
+/// on a fresh machine (and so the binary works outside the repository). The table lives in
+/// `skel-model`, so that the language server can use it too.
+pub use skel_model::bundled::FIGURES as BUNDLED;
 
 /// Parses a program's arguments with clap; on an error prints clap's message and exits with
 /// [`exit::USAGE_OR_IO`] (`--help` and `--version` exit with [`exit::OK`]).

@@ -17,6 +17,7 @@
 //! assert!(checked.figure.is_rigid(checked.figure.joint("hip").unwrap()));
 //! ```
 
+pub mod bundled;
 pub mod check;
 pub mod coords;
 pub mod display;
