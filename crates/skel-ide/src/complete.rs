@@ -20,7 +20,7 @@ pub struct Completion {
     pub insert: String,
 }
 
-fn item(label: &str, kind: CompletionKind, detail: &str, rank: u8) -> Completion {
+pub(crate) fn item(label: &str, kind: CompletionKind, detail: &str, rank: u8) -> Completion {
     Completion {
         label: label.to_string(),
         kind,

@@ -1,6 +1,7 @@
 //! Editor features over a skeleton and its coordinate file, in byte offsets: hover, go to
 //! definition, references, highlights, rename, symbols, folding, selection ranges,
-//! completion, semantic tokens and quick fixes.
+//! completion, semantic tokens and quick fixes; and over a movement script checked against a
+//! figure: diagnostics, completion, hover, go to definition and outline (`script.rs`).
 //!
 //! Invariants (as rust-analyzer's `ide` crate): plain data in, plain data out; no LSP types,
 //! no I/O, no async. The language server (`skel-lsp`) maps offsets to positions and these
@@ -11,12 +12,17 @@ mod actions;
 mod complete;
 mod navigate;
 mod outline;
+mod script;
 mod tokens;
 
 pub use actions::{code_actions, CodeAction};
 pub use complete::{completions, Completion, CompletionKind};
 pub use navigate::{definition, highlights, hover, prepare_rename, references, rename, Hover};
 pub use outline::{folding_ranges, selection_ranges, symbols, Fold, FoldKind, Symbol};
+pub use script::{
+    figure_candidates, script_completions, script_definition, script_folding_ranges, script_hover,
+    script_symbols, ScriptAnalysis, ScriptName, ScriptNameKind,
+};
 pub use tokens::{semantic_tokens, TokenKind, TokenModifier, TOKEN_KINDS, TOKEN_MODIFIERS};
 
 use skel_diagnostics::{Diagnostic, FileId};
@@ -25,11 +31,13 @@ use skel_syntax::tree::{CoordsTree, NodeKind, SkelTree};
 use skel_syntax::ParsedCoords;
 use std::borrow::Cow;
 
-/// Which of the two files of a figure.
+/// Which of the two files of a figure, or a movement script that moves it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Side {
     Skeleton,
     Coords,
+    /// A `.moves` script checked against the figure (see [`ScriptAnalysis`]).
+    Script,
 }
 
 impl Side {
@@ -37,14 +45,15 @@ impl Side {
         match self {
             Side::Skeleton => FileId(0),
             Side::Coords => FileId(1),
+            Side::Script => FileId(2),
         }
     }
 
     pub fn of(file: FileId) -> Side {
-        if file == FileId(1) {
-            Side::Coords
-        } else {
-            Side::Skeleton
+        match file {
+            FileId(1) => Side::Coords,
+            FileId(2) => Side::Script,
+            _ => Side::Skeleton,
         }
     }
 }
@@ -195,6 +204,7 @@ impl Analysis {
         match side {
             Side::Skeleton => self.skeleton.as_deref(),
             Side::Coords => self.coords.as_deref(),
+            Side::Script => None,
         }
         .unwrap_or("")
     }

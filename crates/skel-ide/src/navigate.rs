@@ -17,7 +17,14 @@ pub struct Hover {
 pub fn hover(analysis: &Analysis, side: Side, offset: usize) -> Option<Hover> {
     let occ = analysis.occurrence_at(side, offset)?;
     let name = analysis.name(occ.place);
-    let figure = &analysis.checked.figure;
+    Some(Hover {
+        place: occ.place,
+        markdown: joint_markdown(&analysis.checked.figure, name),
+    })
+}
+
+/// The hover text of a joint of a figure (or of a name the figure does not place).
+pub(crate) fn joint_markdown(figure: &skel_model::Figure, name: &str) -> String {
     let mut md = String::new();
     let _ = writeln!(md, "**{name}**");
     match figure.joint(name) {
@@ -99,10 +106,7 @@ pub fn hover(analysis: &Analysis, side: Side, offset: usize) -> Option<Hover> {
             }
         },
     }
-    Some(Hover {
-        place: occ.place,
-        markdown: md,
-    })
+    md
 }
 
 /// Where the joint under the offset is defined: from a placement or a coordinate line, its

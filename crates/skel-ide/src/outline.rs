@@ -159,6 +159,7 @@ pub fn folding_ranges(analysis: &Analysis, side: Side) -> Vec<Fold> {
             Some(t) => &t.comments,
             None => return out,
         },
+        Side::Script => return out, // a script's are `script_folding_ranges`
     };
     for c in comments {
         if multiline(c.span.start as usize, c.span.end as usize) {
@@ -215,6 +216,7 @@ pub fn selection_ranges(analysis: &Analysis, side: Side, offset: usize) -> Vec<P
         push(o.place);
     }
     match side {
+        Side::Script => {}
         Side::Coords => {
             if let Some(tree) = &analysis.coords_tree {
                 if let Some(e) = tree
