@@ -2,15 +2,17 @@
 
 use crate::line_index::Encoding;
 use crate::state::{uri_of, Key, Source};
-use skel_diagnostics::Severity;
+use skel_diagnostics::{Diagnostic, Severity};
 use skel_ide::{Analysis, Place, Side, Symbol, TokenKind};
 use tower_lsp_server::ls_types as lsp;
 
-/// Both sides' sources of a figure, for mapping places in either.
+/// Both sides' sources of a figure, for mapping places in either, and a script's when the
+/// places come from one. A figure with no key (a bundled one) has no files to point into.
 pub struct Sources<'a> {
-    pub key: &'a Key,
+    pub key: Option<&'a Key>,
     pub skel: Option<&'a Source>,
     pub coords: Option<&'a Source>,
+    pub script: Option<(&'a lsp::Uri, &'a Source)>,
     pub encoding: Encoding,
 }
 
@@ -19,6 +21,7 @@ impl Sources<'_> {
         match side {
             Side::Skeleton => self.skel,
             Side::Coords => self.coords,
+            Side::Script => self.script.map(|s| s.1),
         }
     }
 
@@ -32,10 +35,12 @@ impl Sources<'_> {
     }
 
     pub fn location(&self, place: Place) -> Option<lsp::Location> {
-        Some(lsp::Location::new(
-            uri_of(self.key, place.side)?,
-            self.range(place),
-        ))
+        let uri = match place.side {
+            Side::Script => self.script?.0.clone(),
+            // A bundled figure's files (no key) have no location.
+            side => uri_of(self.key?, side)?,
+        };
+        Some(lsp::Location::new(uri, self.range(place)))
     }
 
     pub fn offset(&self, side: Side, position: lsp::Position) -> usize {
@@ -49,8 +54,15 @@ impl Sources<'_> {
 /// The diagnostics of one side, as LSP diagnostics: the same codes and messages as
 /// `skelsim check`, with the help line appended and secondary labels as related information.
 pub fn diagnostics(analysis: &Analysis, sources: &Sources<'_>, side: Side) -> Vec<lsp::Diagnostic> {
-    analysis
-        .diagnostics(side)
+    to_lsp(analysis.diagnostics(side), sources)
+}
+
+/// Diagnostics as LSP diagnostics (see [`diagnostics`]), for a figure's side or a script.
+pub fn to_lsp<'d>(
+    diagnostics: impl Iterator<Item = &'d Diagnostic>,
+    sources: &Sources<'_>,
+) -> Vec<lsp::Diagnostic> {
+    diagnostics
         .map(|d| {
             let place = |s: skel_diagnostics::Span| Place {
                 side: Side::of(s.file),

@@ -12,8 +12,11 @@
 
 use crate::convert::{self, Sources};
 use crate::line_index::{Encoding, LineIndex};
-use crate::state::{self, key_of, side_of, uri_of, Document, Key, Source, State};
-use skel_ide::{Analysis, Side};
+use crate::state::{
+    self, is_script, key_of, script_candidates, script_key, side_of, uri_of, Document, Key,
+    ScriptFigure, Source, State,
+};
+use skel_ide::{Analysis, ScriptAnalysis, Side};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
 use tower_lsp_server::jsonrpc::{Error, ErrorCode, Result};
@@ -43,11 +46,65 @@ struct Snapshot {
 impl Snapshot {
     fn sources(&self) -> Sources<'_> {
         Sources {
-            key: &self.key,
+            key: Some(&self.key),
             skel: self.skel.as_ref(),
             coords: self.coords.as_ref(),
+            script: None,
             encoding: self.encoding,
         }
+    }
+}
+
+/// A script's analysis against its figure, with the sources it was made from.
+struct ScriptSnapshot {
+    uri: Uri,
+    script: Source,
+    analysis: Arc<ScriptAnalysis>,
+    /// The figure's snapshot when it is files (not a bundled figure).
+    figure: Option<Snapshot>,
+    /// The skeleton files looked for, when no figure was found.
+    missing: Option<Vec<String>>,
+    encoding: Encoding,
+}
+
+impl ScriptSnapshot {
+    fn sources(&self) -> Sources<'_> {
+        Sources {
+            key: self.figure.as_ref().map(|f| &f.key),
+            skel: self.figure.as_ref().and_then(|f| f.skel.as_ref()),
+            coords: self.figure.as_ref().and_then(|f| f.coords.as_ref()),
+            script: Some((&self.uri, &self.script)),
+            encoding: self.encoding,
+        }
+    }
+
+    fn offset(&self, position: Position) -> usize {
+        self.sources().offset(Side::Script, position)
+    }
+
+    /// The script's diagnostics: its own (secondary labels into the skeleton as related
+    /// information), and, with no figure, one at the top saying which files were looked for.
+    fn diagnostics(&self) -> Vec<Diagnostic> {
+        let mut out = convert::to_lsp(self.analysis.diagnostics(), &self.sources());
+        if let Some(looked_for) = &self.missing {
+            let names: Vec<String> = looked_for.iter().map(|n| format!("`{n}`")).collect();
+            let bundled: Vec<&str> = skel_model::bundled::FIGURES.iter().map(|f| f.0).collect();
+            out.insert(
+                0,
+                Diagnostic {
+                    range: Range::default(),
+                    severity: Some(DiagnosticSeverity::WARNING),
+                    source: Some("skel".to_string()),
+                    message: format!(
+                        "no figure for this script: looked for {} in its folder, and no bundled figure ({}) has its name; only the syntax is checked\nhelp: a script `NAME.moves` or `NAME-anything.moves` moves `NAME.skel` beside it, or the bundled figure `NAME`",
+                        names.join(" or "),
+                        bundled.join(", ")
+                    ),
+                    ..Default::default()
+                },
+            );
+        }
+        out
     }
 }
 
@@ -135,8 +192,19 @@ impl Backend {
         any
     }
 
-    /// Re-checks a figure after a pause and publishes its diagnostics, unless it changed again.
+    /// Re-checks a figure after a pause and publishes its diagnostics, unless it changed again;
+    /// and the open scripts that move it (or could, once its skeleton exists).
     fn schedule(&self, key: Key) {
+        let scripts: Vec<Uri> = self
+            .lock()
+            .open
+            .keys()
+            .filter(|u| is_script(u) && script_candidates(u).iter().any(|(k, _)| *k == key))
+            .cloned()
+            .collect();
+        for uri in scripts {
+            self.schedule_script(uri);
+        }
         let generation = self.lock().bump(&key);
         let state = self.state.clone();
         let client = self.client.clone();
@@ -175,6 +243,166 @@ impl Backend {
             publish(&client, &snap).await;
         });
     }
+}
+
+impl Backend {
+    /// Re-checks the figure or the script a document is.
+    fn schedule_document(&self, uri: Uri) {
+        if is_script(&uri) {
+            self.schedule_script(uri);
+        } else {
+            self.schedule(key_of(&uri));
+        }
+    }
+
+    /// Re-checks a script after a pause and publishes its diagnostics, unless it (or its
+    /// figure) changed again meanwhile.
+    fn schedule_script(&self, uri: Uri) {
+        let key = script_key(&uri);
+        let generation = self.lock().bump(&key);
+        let state = self.state.clone();
+        let client = self.client.clone();
+        tokio::spawn(async move {
+            tokio::time::sleep(DEBOUNCE).await;
+            let current =
+                |state: &Arc<Mutex<State>>| state.lock().map(|s| s.current(&key)).unwrap_or(0);
+            if current(&state) != generation {
+                return;
+            }
+            let open = state
+                .lock()
+                .map(|s| s.open.contains_key(&uri))
+                .unwrap_or(false);
+            if !open {
+                client.publish_diagnostics(uri, Vec::new(), None).await;
+                return;
+            }
+            let Ok(snap) = script_snapshot(&state, &uri).await else {
+                return;
+            };
+            if current(&state) != generation {
+                return;
+            }
+            let version = snap.script.version;
+            let diagnostics = match compute(move || snap.diagnostics()).await {
+                Ok(d) => d,
+                Err(_) => return,
+            };
+            if current(&state) != generation {
+                return;
+            }
+            client.publish_diagnostics(uri, diagnostics, version).await;
+        });
+    }
+
+    /// The current analysis of a script, for a request.
+    async fn script_snapshot(&self, uri: &Uri) -> Result<ScriptSnapshot> {
+        script_snapshot(&self.state, uri).await
+    }
+}
+
+/// A script's analysis against its figure, from the cache when neither changed.
+async fn script_snapshot(state: &Arc<Mutex<State>>, uri: &Uri) -> Result<ScriptSnapshot> {
+    let key = script_key(uri);
+    let (generation, figure, script, encoding) = {
+        let mut st = state.lock().unwrap_or_else(|e| e.into_inner());
+        let figure = st.script_figure(uri);
+        let script = st
+            .source(uri)
+            .unwrap_or_else(|| Source::new(Arc::from(""), Arc::new(LineIndex::new("")), None));
+        (st.current(&key), figure, script, st.encoding())
+    };
+    // The figure's analysis, its id and generation (for the cache) and its label (for hovers).
+    let (figure_snap, figure_analysis, figure_id, figure_generation, label, missing) = match &figure
+    {
+        ScriptFigure::Local(fkey, name) => {
+            let skel_uri = uri_of(fkey, Side::Skeleton).ok_or_else(|| {
+                invalid(format!("skel-lsp: no skeleton URI for {}", uri.as_str()))
+            })?;
+            let snap = snapshot(state, &skel_uri).await?;
+            let generation = state.lock().map(|s| s.current(fkey)).unwrap_or(0);
+            let analysis = snap.analysis.clone();
+            (
+                Some(snap),
+                Some(analysis),
+                format!("local:{fkey}"),
+                generation,
+                format!("`{name}.skel` beside the script"),
+                None,
+            )
+        }
+        ScriptFigure::Bundled(name) => {
+            let name: &'static str = name;
+            let cached = state.lock().ok().and_then(|s| s.bundled.get(name).cloned());
+            let analysis = match cached {
+                Some(a) => a,
+                None => {
+                    let a = Arc::new(
+                        compute(move || {
+                            let (skel, coords) =
+                                skel_model::bundled::find(name).unwrap_or(("", ""));
+                            Analysis::new(Some(skel), Some(coords))
+                        })
+                        .await?,
+                    );
+                    if let Ok(mut st) = state.lock() {
+                        st.bundled.insert(name, a.clone());
+                    }
+                    a
+                }
+            };
+            (
+                None,
+                Some(analysis),
+                format!("bundled:{name}"),
+                0,
+                format!("the bundled figure `{name}`"),
+                None,
+            )
+        }
+        ScriptFigure::Missing(looked_for) => (
+            None,
+            None,
+            "none".to_string(),
+            0,
+            String::new(),
+            Some(looked_for.clone()),
+        ),
+    };
+    let cached = {
+        let st = state.lock().unwrap_or_else(|e| e.into_inner());
+        st.script_analyses
+            .get(uri)
+            .filter(|(g, id, fg, _)| {
+                *g == generation && *id == figure_id && *fg == figure_generation
+            })
+            .map(|c| c.3.clone())
+    };
+    let analysis = match cached {
+        Some(a) => a,
+        None => {
+            let text = script.text.clone();
+            let a = Arc::new(
+                compute(move || ScriptAnalysis::new(&text, figure_analysis, &label)).await?,
+            );
+            let mut st = state.lock().unwrap_or_else(|e| e.into_inner());
+            if st.current(&key) == generation {
+                st.script_analyses.insert(
+                    uri.clone(),
+                    (generation, figure_id, figure_generation, a.clone()),
+                );
+            }
+            a
+        }
+    };
+    Ok(ScriptSnapshot {
+        uri: uri.clone(),
+        script,
+        analysis,
+        figure: figure_snap,
+        missing,
+        encoding,
+    })
 }
 
 fn apply(doc: &mut Document, changes: Vec<TextDocumentContentChangeEvent>, encoding: Encoding) {
@@ -232,6 +460,7 @@ async fn publish(client: &Client, snap: &Snapshot) {
         let Some(source) = (match side {
             Side::Skeleton => snap.skel.as_ref(),
             Side::Coords => snap.coords.as_ref(),
+            Side::Script => None,
         }) else {
             continue;
         };
@@ -343,8 +572,9 @@ impl LanguageServer for Backend {
     }
 
     async fn initialized(&self, _: InitializedParams) {
-        // Watch the skeletons and coordinate files that are not open (the pair of an open one).
-        let watchers = ["**/*.skel", "**/*.coords"]
+        // Watch the skeletons and coordinate files that are not open (the pair of an open one,
+        // the figure of an open script), and scripts.
+        let watchers = ["**/*.skel", "**/*.coords", "**/*.moves"]
             .iter()
             .map(|g| FileSystemWatcher {
                 glob_pattern: GlobPattern::String(g.to_string()),
@@ -376,13 +606,17 @@ impl LanguageServer for Backend {
             st.open
                 .insert(doc.uri.clone(), Document::new(doc.text, doc.version));
         }
-        self.schedule(key);
+        if is_script(&doc.uri) {
+            self.schedule_script(doc.uri);
+        } else {
+            self.schedule(key);
+        }
     }
 
     async fn did_change(&self, params: DidChangeTextDocumentParams) {
         let uri = params.text_document.uri;
         if self.apply_changes(&uri, params.text_document.version, params.content_changes) {
-            self.schedule(key_of(&uri));
+            self.schedule_document(uri);
         } else if self
             .lock()
             .open
@@ -392,7 +626,7 @@ impl LanguageServer for Backend {
             // A gap in the versions: wait for the missing change a little, then go on.
             tokio::time::sleep(REORDER_WAIT).await;
             if self.flush_pending(&uri) {
-                self.schedule(key_of(&uri));
+                self.schedule_document(uri);
             }
         }
     }
@@ -413,7 +647,11 @@ impl LanguageServer for Backend {
         self.client
             .publish_diagnostics(uri.clone(), Vec::new(), None)
             .await;
-        self.schedule(key_of(&uri));
+        if is_script(&uri) {
+            self.lock().script_analyses.remove(&uri);
+        } else {
+            self.schedule(key_of(&uri));
+        }
     }
 
     async fn did_change_watched_files(&self, params: DidChangeWatchedFilesParams) {
@@ -423,6 +661,9 @@ impl LanguageServer for Backend {
             let mut st = self.lock();
             for change in &params.changes {
                 st.forget_disk(&change.uri);
+                if is_script(&change.uri) {
+                    continue; // an open script is its document; one on disk is not checked
+                }
                 keys.push(key_of(&change.uri));
                 if change.typ == FileChangeType::DELETED && !st.open.contains_key(&change.uri) {
                     deleted.push(change.uri.clone());
@@ -443,6 +684,20 @@ impl LanguageServer for Backend {
 
     async fn hover(&self, params: HoverParams) -> Result<Option<Hover>> {
         let at = params.text_document_position_params;
+        if is_script(&at.text_document.uri) {
+            let snap = self.script_snapshot(&at.text_document.uri).await?;
+            return compute(move || {
+                let offset = snap.offset(at.position);
+                skel_ide::script_hover(&snap.analysis, offset).map(|h| Hover {
+                    contents: HoverContents::Markup(MarkupContent {
+                        kind: MarkupKind::Markdown,
+                        value: h.markdown,
+                    }),
+                    range: Some(snap.sources().range(h.place)),
+                })
+            })
+            .await;
+        }
         let snap = self.snapshot(&at.text_document.uri).await?;
         let side = side_of(&at.text_document.uri);
         compute(move || {
@@ -463,6 +718,18 @@ impl LanguageServer for Backend {
         params: GotoDefinitionParams,
     ) -> Result<Option<GotoDefinitionResponse>> {
         let at = params.text_document_position_params;
+        if is_script(&at.text_document.uri) {
+            let snap = self.script_snapshot(&at.text_document.uri).await?;
+            return compute(move || {
+                let places = skel_ide::script_definition(&snap.analysis, snap.offset(at.position));
+                let locations: Vec<Location> = places
+                    .into_iter()
+                    .filter_map(|p| snap.sources().location(p))
+                    .collect();
+                (!locations.is_empty()).then_some(GotoDefinitionResponse::Array(locations))
+            })
+            .await;
+        }
         let snap = self.snapshot(&at.text_document.uri).await?;
         let side = side_of(&at.text_document.uri);
         compute(move || {
@@ -479,6 +746,9 @@ impl LanguageServer for Backend {
 
     async fn references(&self, params: ReferenceParams) -> Result<Option<Vec<Location>>> {
         let at = params.text_document_position;
+        if is_script(&at.text_document.uri) {
+            return Ok(None);
+        }
         let snap = self.snapshot(&at.text_document.uri).await?;
         let side = side_of(&at.text_document.uri);
         let include = params.context.include_declaration;
@@ -500,6 +770,9 @@ impl LanguageServer for Backend {
         params: DocumentHighlightParams,
     ) -> Result<Option<Vec<DocumentHighlight>>> {
         let at = params.text_document_position_params;
+        if is_script(&at.text_document.uri) {
+            return Ok(None);
+        }
         let snap = self.snapshot(&at.text_document.uri).await?;
         let side = side_of(&at.text_document.uri);
         compute(move || {
@@ -525,6 +798,9 @@ impl LanguageServer for Backend {
         &self,
         params: TextDocumentPositionParams,
     ) -> Result<Option<PrepareRenameResponse>> {
+        if is_script(&params.text_document.uri) {
+            return Ok(None);
+        }
         let snap = self.snapshot(&params.text_document.uri).await?;
         let side = side_of(&params.text_document.uri);
         compute(move || {
@@ -539,6 +815,11 @@ impl LanguageServer for Backend {
 
     async fn rename(&self, params: RenameParams) -> Result<Option<WorkspaceEdit>> {
         let at = params.text_document_position;
+        if is_script(&at.text_document.uri) {
+            return Err(invalid(
+                "rename a joint in its skeleton: scripts are not renamed with it yet".to_string(),
+            ));
+        }
         let snap = self.snapshot(&at.text_document.uri).await?;
         let side = side_of(&at.text_document.uri);
         let new_name = params.new_name;
@@ -556,6 +837,16 @@ impl LanguageServer for Backend {
         params: DocumentSymbolParams,
     ) -> Result<Option<DocumentSymbolResponse>> {
         let uri = params.text_document.uri;
+        if is_script(&uri) {
+            let snap = self.script_snapshot(&uri).await?;
+            return compute(move || {
+                let symbols = skel_ide::script_symbols(&snap.analysis);
+                let mut out = convert::document_symbols(&symbols, &snap.sources());
+                script_symbol_kinds(&mut out);
+                Some(DocumentSymbolResponse::Nested(out))
+            })
+            .await;
+        }
         let snap = self.snapshot(&uri).await?;
         let side = side_of(&uri);
         compute(move || {
@@ -579,6 +870,7 @@ impl LanguageServer for Backend {
             let uris = st
                 .open
                 .keys()
+                .filter(|u| !is_script(u))
                 .filter_map(|u| uri_of(&key_of(u), Side::Skeleton))
                 .collect();
             (uris, st.roots.clone())
@@ -636,13 +928,21 @@ impl LanguageServer for Backend {
 
     async fn folding_range(&self, params: FoldingRangeParams) -> Result<Option<Vec<FoldingRange>>> {
         let uri = params.text_document.uri;
-        let snap = self.snapshot(&uri).await?;
-        let side = side_of(&uri);
+        let (folds, source) = if is_script(&uri) {
+            let snap = self.script_snapshot(&uri).await?;
+            compute(move || (skel_ide::script_folding_ranges(&snap.analysis), snap.script)).await?
+        } else {
+            let snap = self.snapshot(&uri).await?;
+            let side = side_of(&uri);
+            let Some(source) = snap.sources().source(side).cloned() else {
+                return Ok(None);
+            };
+            compute(move || (skel_ide::folding_ranges(&snap.analysis, side), source)).await?
+        };
         compute(move || {
-            let source = snap.sources().source(side).cloned()?;
             let mut seen = std::collections::HashSet::new();
             Some(
-                skel_ide::folding_ranges(&snap.analysis, side)
+                folds
                     .into_iter()
                     .filter_map(|f| {
                         let (a, b) = (source.index.line_of(f.start), source.index.line_of(f.end));
@@ -667,6 +967,9 @@ impl LanguageServer for Backend {
         params: SelectionRangeParams,
     ) -> Result<Option<Vec<SelectionRange>>> {
         let uri = params.text_document.uri;
+        if is_script(&uri) {
+            return Ok(None);
+        }
         let snap = self.snapshot(&uri).await?;
         let side = side_of(&uri);
         compute(move || {
@@ -687,11 +990,21 @@ impl LanguageServer for Backend {
 
     async fn completion(&self, params: CompletionParams) -> Result<Option<CompletionResponse>> {
         let at = params.text_document_position;
-        let snap = self.snapshot(&at.text_document.uri).await?;
-        let side = side_of(&at.text_document.uri);
+        let completions = if is_script(&at.text_document.uri) {
+            let snap = self.script_snapshot(&at.text_document.uri).await?;
+            compute(move || skel_ide::script_completions(&snap.analysis, snap.offset(at.position)))
+                .await?
+        } else {
+            let snap = self.snapshot(&at.text_document.uri).await?;
+            let side = side_of(&at.text_document.uri);
+            compute(move || {
+                let offset = snap.sources().offset(side, at.position);
+                skel_ide::completions(&snap.analysis, side, offset)
+            })
+            .await?
+        };
         compute(move || {
-            let offset = snap.sources().offset(side, at.position);
-            let items = skel_ide::completions(&snap.analysis, side, offset)
+            let items = completions
                 .into_iter()
                 .map(|c| CompletionItem {
                     label: c.label,
@@ -716,6 +1029,9 @@ impl LanguageServer for Backend {
         params: SemanticTokensParams,
     ) -> Result<Option<SemanticTokensResult>> {
         let uri = params.text_document.uri;
+        if is_script(&uri) {
+            return Ok(None); // the editor's grammar colours scripts
+        }
         let snap = self.snapshot(&uri).await?;
         let side = side_of(&uri);
         compute(move || {
@@ -731,6 +1047,9 @@ impl LanguageServer for Backend {
 
     async fn code_action(&self, params: CodeActionParams) -> Result<Option<CodeActionResponse>> {
         let uri = params.text_document.uri;
+        if is_script(&uri) {
+            return Ok(None);
+        }
         let snap = self.snapshot(&uri).await?;
         let side = side_of(&uri);
         let range = params.range;
@@ -778,6 +1097,9 @@ impl LanguageServer for Backend {
 
     async fn formatting(&self, params: DocumentFormattingParams) -> Result<Option<Vec<TextEdit>>> {
         let uri = params.text_document.uri;
+        if is_script(&uri) {
+            return Ok(None); // skelfmt does not format scripts
+        }
         let source = self.lock().source(&uri);
         let encoding = self.lock().encoding();
         let kind = file_kind(&uri);
@@ -796,6 +1118,9 @@ impl LanguageServer for Backend {
         params: DocumentRangeFormattingParams,
     ) -> Result<Option<Vec<TextEdit>>> {
         let uri = params.text_document.uri;
+        if is_script(&uri) {
+            return Ok(None);
+        }
         let source = self.lock().source(&uri);
         let encoding = self.lock().encoding();
         let kind = file_kind(&uri);
@@ -824,7 +1149,22 @@ impl LanguageServer for Backend {
 fn file_kind(uri: &Uri) -> skel_fmt::FileKind {
     match side_of(uri) {
         Side::Coords => skel_fmt::FileKind::Coords,
-        Side::Skeleton => skel_fmt::FileKind::Skeleton,
+        Side::Skeleton | Side::Script => skel_fmt::FileKind::Skeleton,
+    }
+}
+
+/// A script's outline: blocks as namespaces, requests as events, motor programs as functions.
+fn script_symbol_kinds(symbols: &mut [DocumentSymbol]) {
+    let mut stack: Vec<&mut DocumentSymbol> = symbols.iter_mut().collect();
+    while let Some(s) = stack.pop() {
+        s.kind = match s.detail.as_deref() {
+            Some("repeat block" | "together block") => SymbolKind::NAMESPACE,
+            Some("motor program") => SymbolKind::FUNCTION,
+            _ => SymbolKind::EVENT,
+        };
+        if let Some(children) = s.children.as_mut() {
+            stack.extend(children.iter_mut());
+        }
     }
 }
 

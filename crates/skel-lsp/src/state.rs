@@ -4,9 +4,14 @@
 //! document if the editor has it open, else the file on disk (read when first needed, and
 //! re-read when the client reports that it changed). Analyses are cached per figure and
 //! tagged with a generation that every change bumps, so stale work is recognised and dropped.
+//!
+//! A movement script (`.moves`) is not part of a figure: it moves one. `NAME.moves` and
+//! `NAME-anything.moves` move `NAME.skel` (with `NAME.coords`) in the same folder, open or on
+//! disk, else the bundled figure `NAME` ([`State::script_figure`]). A script's generation is
+//! kept under its whole URI, which no figure key can be (figure keys have no extension).
 
 use crate::line_index::{Encoding, LineIndex};
-use skel_ide::{Analysis, Side};
+use skel_ide::{Analysis, ScriptAnalysis, Side};
 use skel_syntax::ParsedCoords;
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
@@ -88,17 +93,58 @@ pub struct State {
     pub disk: HashMap<PathBuf, Option<Source>>,
     pub generation: HashMap<Key, u64>,
     pub analyses: HashMap<Key, (u64, Arc<Analysis>)>,
+    /// Scripts' analyses: (script generation, the figure's id and generation, analysis).
+    pub script_analyses: HashMap<Uri, (u64, String, u64, Arc<ScriptAnalysis>)>,
+    /// The bundled figures' analyses, made once each.
+    pub bundled: HashMap<&'static str, Arc<Analysis>>,
     /// Workspace folders, for workspace symbols.
     pub roots: Vec<PathBuf>,
     pub shut_down: bool,
 }
 
 pub fn side_of(uri: &Uri) -> Side {
-    if uri.as_str().ends_with(".coords") {
+    if is_script(uri) {
+        Side::Script
+    } else if uri.as_str().ends_with(".coords") {
         Side::Coords
     } else {
         Side::Skeleton
     }
+}
+
+/// Whether a document is a movement script.
+pub fn is_script(uri: &Uri) -> bool {
+    uri.as_str().ends_with(".moves")
+}
+
+/// A script's key for its generation: its whole URI.
+pub fn script_key(uri: &Uri) -> Key {
+    uri.as_str().to_string()
+}
+
+/// The figure a script moves.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ScriptFigure {
+    /// `NAME.skel` in the script's folder: the figure's key, and `NAME`.
+    Local(Key, String),
+    /// The bundled figure of that name.
+    Bundled(&'static str),
+    /// None: the skeleton files looked for.
+    Missing(Vec<String>),
+}
+
+/// The figure keys a script could move, best first (see [`skel_ide::figure_candidates`]),
+/// with each candidate's name.
+pub fn script_candidates(uri: &Uri) -> Vec<(Key, String)> {
+    let s = uri.as_str();
+    let (dir, file) = match s.rfind('/') {
+        Some(i) => (&s[..=i], &s[i + 1..]),
+        None => ("", s),
+    };
+    skel_ide::figure_candidates(file)
+        .into_iter()
+        .map(|name| (format!("{dir}{name}"), name))
+        .collect()
 }
 
 /// The figure a document belongs to.
@@ -119,12 +165,13 @@ pub fn uri_of(key: &Key, side: Side) -> Option<Uri> {
         // A skeleton without a coordinate file.
         return match side {
             Side::Skeleton => alone.parse().ok(),
-            Side::Coords => None,
+            Side::Coords | Side::Script => None,
         };
     }
     let ext = match side {
         Side::Skeleton => ".skel",
         Side::Coords => ".coords",
+        Side::Script => return None,
     };
     format!("{key}{ext}").parse().ok()
 }
@@ -163,6 +210,32 @@ impl State {
         if let Some(path) = uri.to_file_path() {
             self.disk.remove(path.as_ref());
         }
+    }
+
+    /// The figure a script moves: the first candidate whose skeleton is open or on disk,
+    /// else the first that names a bundled figure.
+    pub fn script_figure(&mut self, uri: &Uri) -> ScriptFigure {
+        let candidates = script_candidates(uri);
+        for (key, name) in &candidates {
+            let exists = uri_of(key, Side::Skeleton).is_some_and(|u| self.source(&u).is_some());
+            if exists {
+                return ScriptFigure::Local(key.clone(), name.clone());
+            }
+        }
+        for (_, name) in &candidates {
+            if let Some(&(bundled, _, _)) = skel_model::bundled::FIGURES
+                .iter()
+                .find(|(n, _, _)| n == name)
+            {
+                return ScriptFigure::Bundled(bundled);
+            }
+        }
+        ScriptFigure::Missing(
+            candidates
+                .into_iter()
+                .map(|(_, name)| format!("{name}.skel"))
+                .collect(),
+        )
     }
 
     /// Both sides' texts of a figure, for an analysis.

@@ -200,6 +200,8 @@ impl Server {
     pub async fn open_version(&mut self, uri: &Uri, text: &str, version: i32) {
         let language = if uri.as_str().ends_with(".coords") {
             "skel-coords"
+        } else if uri.as_str().ends_with(".moves") {
+            "skel-moves"
         } else {
             "skel"
         };
