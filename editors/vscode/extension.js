@@ -1,6 +1,6 @@
 // @ts-check
-// The skel extension's client: starts `skel-lsp` over stdio for skeleton (.skel) and
-// coordinate (.coords) files. Plain JavaScript with JSDoc types, checked by `npm run
+// The skel extension's client: starts `skel-lsp` over stdio for skeleton (.skel),
+// coordinate (.coords) and movement script (.moves) files. Plain JavaScript with JSDoc types, checked by `npm run
 // typecheck` (tsc --checkJs): the file that is tested is the file that is shipped, with no
 // build step between them.
 'use strict';
@@ -13,8 +13,8 @@ const { LanguageClient, TransportKind } = require('vscode-languageclient/node');
 /** The client's id: vscode-languageclient reads the `skel.trace.server` setting from it. */
 const CLIENT_ID = 'skel';
 const CLIENT_NAME = 'Skel Language Server';
-const LANGUAGES = ['skel', 'skel-coords'];
-const WATCHED = ['**/*.skel', '**/*.coords'];
+const LANGUAGES = ['skel', 'skel-coords', 'skel-moves'];
+const WATCHED = ['**/*.skel', '**/*.coords', '**/*.moves'];
 
 /** @type {LanguageClient | undefined} */
 let client;
@@ -71,7 +71,7 @@ function createClient(command) {
     ]),
     synchronize: {
       // The server re-reads a figure's other file (foo.coords beside foo.skel) when it
-      // changes on disk.
+      // changes on disk, and re-checks the open scripts that move the figure.
       fileEvents: WATCHED.map((glob) => vscode.workspace.createFileSystemWatcher(glob)),
     },
     // The server's standard error and, with `skel.trace.server`, the trace of every message.

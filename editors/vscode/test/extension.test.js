@@ -126,7 +126,7 @@ async function until(condition, what) {
   assert.fail(`timed out waiting for ${what}`);
 }
 
-test('activation starts skel-lsp over stdio for both languages, watching both kinds of file', async () => {
+test('activation starts skel-lsp over stdio for every language, watching every kind of file', async () => {
   const w = load();
   await w.extension.activate(w.context);
   assert.equal(w.clients.length, 1);
@@ -139,7 +139,8 @@ test('activation starts skel-lsp over stdio for both languages, watching both ki
   assert.deepEqual([...languages].sort(), pkg.contributes.languages.map((l) => l.id).sort());
   assert.ok(client.clientOptions.documentSelector.some((s) => s.scheme === 'file' && s.language === 'skel'));
   assert.ok(client.clientOptions.documentSelector.some((s) => s.scheme === 'file' && s.language === 'skel-coords'));
-  assert.deepEqual(client.clientOptions.synchronize.fileEvents.map((f) => f.glob), ['**/*.skel', '**/*.coords']);
+  assert.ok(client.clientOptions.documentSelector.some((s) => s.scheme === 'file' && s.language === 'skel-moves'));
+  assert.deepEqual(client.clientOptions.synchronize.fileEvents.map((f) => f.glob), ['**/*.skel', '**/*.coords', '**/*.moves']);
   assert.equal(w.channels.length, 1);
   assert.equal(client.clientOptions.outputChannel, w.channels[0]);
   assert.deepEqual(w.channels[0].options, { log: true });

@@ -30,19 +30,27 @@ function runTool(...files) {
 
 const fixtures = fs
   .readdirSync(FIXTURES)
-  .filter((f) => f.endsWith('.skel') || f.endsWith('.coords'))
+  .filter((f) => /\.(skel|coords|moves)$/.test(f))
   .sort();
 
-test('there are grammar fixtures for both languages', () => {
+test('there are grammar fixtures for every language', () => {
   assert.ok(fixtures.some((f) => f.endsWith('.skel')));
   assert.ok(fixtures.some((f) => f.endsWith('.coords')));
+  assert.ok(fixtures.some((f) => f.endsWith('.moves')));
 });
+
+/** The grammar's scope for a file, by extension. */
+function scopeOf(file) {
+  if (file.endsWith('.coords')) return 'source.skel-coords';
+  if (file.endsWith('.moves')) return 'source.skel-moves';
+  return 'source.skel';
+}
 
 for (const fixture of fixtures) {
   test(`grammar fixture ${fixture}`, () => {
     const file = path.join('test', 'grammar', fixture);
     const text = fs.readFileSync(path.join(ROOT, file), 'utf8');
-    const scope = fixture.endsWith('.coords') ? 'source.skel-coords' : 'source.skel';
+    const scope = scopeOf(fixture);
     assert.match(text.split('\n')[0], new RegExp(`^/\\* SYNTAX TEST "${scope.replace('.', '\\.')}"`));
     const assertions = text.split('\n').filter((l) => /^\/\*\s*(\^|<~*-)/.test(l)).length;
     assert.ok(assertions >= 10, `${fixture} has only ${assertions} assertions`);
@@ -65,12 +73,14 @@ test('a wrong scope assertion fails (the runner is not vacuous)', () => {
   }
 });
 
-test('the bundled skeletons and coordinate files tokenise without invalid scopes', async () => {
+test('the bundled skeletons, coordinate files and scripts tokenise without invalid scopes', async () => {
   const registry = loadRegistry();
-  const files = fs.readdirSync(SKELETONS).filter((f) => /\.(skel|coords)$/.test(f));
+  const files = fs.readdirSync(SKELETONS).filter((f) => /\.(skel|coords|moves)$/.test(f));
   assert.ok(files.length >= 2);
+  assert.ok(files.some((f) => f.endsWith('.moves')));
+  const seenInScripts = new Set();
   for (const file of files) {
-    const scope = file.endsWith('.coords') ? 'source.skel-coords' : 'source.skel';
+    const scope = scopeOf(file);
     const lines = await tokenize(registry, scope, fs.readFileSync(path.join(SKELETONS, file), 'utf8'));
     const seen = new Set();
     for (const { line, text, tokens } of lines) {
@@ -94,10 +104,26 @@ test('the bundled skeletons and coordinate files tokenise without invalid scopes
       ]) {
         assert.ok(seen.has(s), `${file}: no ${s}`);
       }
+    } else if (scope === 'source.skel-moves') {
+      seen.forEach((s) => seenInScripts.add(s));
+      for (const s of ['comment.block.skel-moves', 'constant.numeric.skel-moves']) {
+        assert.ok(seen.has(s), `${file}: no ${s}`);
+      }
     } else {
       for (const s of ['entity.name.function.joint.skel-coords', 'constant.numeric.skel-coords']) {
         assert.ok(seen.has(s), `${file}: no ${s}`);
       }
     }
+  }
+  // The scripts together use every kind of word.
+  for (const s of [
+    'keyword.other.statement.skel-moves',
+    'keyword.control.block.skel-moves',
+    'keyword.operator.word.skel-moves',
+    'entity.name.function.program.skel-moves',
+    'constant.language.axis.skel-moves',
+    'variable.other.joint.skel-moves',
+  ]) {
+    assert.ok(seenInScripts.has(s), `the bundled scripts: no ${s}`);
   }
 });

@@ -98,7 +98,7 @@ class Diagnostics {
   }
 }
 
-test('skel-lsp end to end: diagnostics, hover, formatting, rename, shutdown', async (t) => {
+test('skel-lsp end to end: diagnostics, hover, formatting, rename, a script, shutdown', async (t) => {
   assert.ok(
     fs.existsSync(SERVER),
     `${SERVER} does not exist: run \`cargo build --bin skel-lsp\` in ${REPO} or set SKEL_LSP`,
@@ -181,7 +181,7 @@ test('skel-lsp end to end: diagnostics, hover, formatting, rename, shutdown', as
   // The server asks to watch the figures' files that are not open.
   const watch = registrations.find((r) => r.method === 'workspace/didChangeWatchedFiles');
   assert.ok(watch, `no file watcher registered: ${JSON.stringify(registrations)}`);
-  assert.deepEqual(watch.registerOptions.watchers.map((w) => w.globPattern).sort(), ['**/*.coords', '**/*.skel']);
+  assert.deepEqual(watch.registerOptions.watchers.map((w) => w.globPattern).sort(), ['**/*.coords', '**/*.moves', '**/*.skel']);
 
   // An incremental change: place `jaw` a second time, in the head's limb.
   const limb = '(skull jaw)';
@@ -293,6 +293,27 @@ test('skel-lsp end to end: diagnostics, hover, formatting, rename, shutdown', as
   assert.match(renamedCoords, /^l_knee_joint:/m);
   assert.doesNotMatch(renamedSkel, /(?<![\w])l_knee(?![\w])/);
   assert.doesNotMatch(renamedCoords, /(?<![\w])l_knee(?![\w])/);
+
+  // A movement script named after the figure is checked against the open skeleton: a
+  // misspelt joint gets E0402 with a did-you-mean; fixing it clears the diagnostics.
+  const scriptUri = pathToFileURL(path.join(dir, 'human-wave.moves')).href;
+  let script = 'bend r_shoulder z -90 over 10\nrepeat 3\n  bend r_elbo x -30 over 5\nend\n';
+  await connection.sendNotification(lsp.DidOpenTextDocumentNotification.type, {
+    textDocument: { uri: scriptUri, languageId: 'skel-moves', version: 1, text: script },
+  });
+  const scriptDiagnostics = await diagnostics.next('diagnostics of the script', (p) => p.uri === scriptUri && p.version === 1);
+  assert.equal(scriptDiagnostics.diagnostics.length, 1, JSON.stringify(scriptDiagnostics.diagnostics));
+  const unknown = scriptDiagnostics.diagnostics[0];
+  assert.equal(unknown.code, 'E0402');
+  assert.equal(textOf(script, unknown.range), 'r_elbo');
+  assert.match(unknown.message, /did you mean `r_elbow`\?/);
+  script = script.replace('r_elbo ', 'r_elbow ');
+  await connection.sendNotification(lsp.DidChangeTextDocumentNotification.type, {
+    textDocument: { uri: scriptUri, version: 2 },
+    contentChanges: [{ text: script }],
+  });
+  const scriptFixed = await diagnostics.next('diagnostics of the fixed script', (p) => p.uri === scriptUri && p.version === 2);
+  assert.deepEqual(scriptFixed.diagnostics, []);
 
   // A clean shutdown: the response, then exit with status 0.
   const shut = await within(connection.sendRequest(lsp.ShutdownRequest.type), 'shutdown');

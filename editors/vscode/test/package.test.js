@@ -26,11 +26,12 @@ function* walk(value, key, at = '') {
   }
 }
 
-test('the languages: skel for .skel, skel-coords for .coords, each with a configuration', () => {
+test('the languages: skel for .skel, skel-coords for .coords, skel-moves for .moves, each with a configuration', () => {
   const byId = Object.fromEntries(contributes.languages.map((l) => [l.id, l]));
-  assert.deepEqual(Object.keys(byId).sort(), ['skel', 'skel-coords']);
+  assert.deepEqual(Object.keys(byId).sort(), ['skel', 'skel-coords', 'skel-moves']);
   assert.deepEqual(byId.skel.extensions, ['.skel']);
   assert.deepEqual(byId['skel-coords'].extensions, ['.coords']);
+  assert.deepEqual(byId['skel-moves'].extensions, ['.moves']);
   for (const language of contributes.languages) {
     assert.ok(language.aliases?.length, `${language.id} has no display name`);
     assert.ok(fs.existsSync(path.join(ROOT, language.configuration)), language.configuration);
@@ -69,7 +70,7 @@ test('the skeleton language configuration: brackets, indentation on begin/end, f
 
 test('the grammars: files exist, scope names match, every scope ends in its language', async () => {
   const languages = new Set(contributes.languages.map((l) => l.id));
-  assert.equal(contributes.grammars.length, 2);
+  assert.equal(contributes.grammars.length, 3);
   await onigLib();
   for (const g of contributes.grammars) {
     assert.ok(languages.has(g.language), `grammar for unknown language ${g.language}`);
@@ -145,8 +146,10 @@ test('the restart command and activation', () => {
   for (const c of contributes.commands) assert.ok(source.includes(`'${c.command}'`), c.command);
 });
 
-test('configuration defaults: format on save and semantic highlighting for both languages', () => {
-  for (const language of contributes.languages) {
+test('configuration defaults: format on save and semantic highlighting for skeletons and coordinates', () => {
+  // Scripts have neither: skelfmt does not format them and the grammar colours them.
+  assert.equal(contributes.configurationDefaults['[skel-moves]'], undefined);
+  for (const language of contributes.languages.filter((l) => l.id !== 'skel-moves')) {
     const defaults = contributes.configurationDefaults[`[${language.id}]`];
     assert.ok(defaults, language.id);
     assert.equal(defaults['editor.formatOnSave'], true);
@@ -172,4 +175,27 @@ test('packaging: engine, license, client library and its protocol libraries agre
   assert.equal(pkg.devDependencies['vscode-jsonrpc'], protocol.dependencies['vscode-jsonrpc']);
   const ignore = fs.readFileSync(path.join(ROOT, '.vscodeignore'), 'utf8').split('\n');
   for (const entry of ['test/**', 'scripts/**', 'jsconfig.json']) assert.ok(ignore.includes(entry), `.vscodeignore: ${entry}`);
+});
+
+test('the script language configuration: indentation and folding on repeat/together ... end', () => {
+  const config = readJson(contributes.languages.find((l) => l.id === 'skel-moves').configuration);
+  const increase = new RegExp(config.indentationRules.increaseIndentPattern);
+  const decrease = new RegExp(config.indentationRules.decreaseIndentPattern);
+  for (const line of ['repeat 3', '  together over 12', 'together', 'repeat 2 /* twice */']) {
+    assert.ok(increase.test(line), `indent after ${JSON.stringify(line)}`);
+  }
+  for (const line of ['repeat 2; bend l_knee x 5; end', 'repeater 3', 'bend l_knee x 40', '/* repeat */', 'together_joint x 1']) {
+    assert.ok(!increase.test(line), `no indent after ${JSON.stringify(line)}`);
+  }
+  for (const line of ['end', '  end /* wave */']) {
+    assert.ok(decrease.test(line), `outdent ${JSON.stringify(line)}`);
+  }
+  for (const line of ['  endless x 5', '  end_effector', '  bend end_joint x 1']) {
+    assert.ok(!decrease.test(line), `no outdent of ${JSON.stringify(line)}`);
+  }
+  const start = new RegExp(config.folding.markers.start);
+  const end = new RegExp(config.folding.markers.end);
+  assert.ok(start.test('  repeat 3') && start.test('together over 4') && end.test('  end'));
+  assert.ok(!start.test('  bend repeat_joint x 1') && !end.test('  endless'));
+  assert.ok(start.test('/* #region wave */') && end.test('/* #endregion */'));
 });

@@ -45,6 +45,8 @@ test('the .vsix holds what the extension needs and no tests', () => {
     'coords-language-configuration.json',
     'syntaxes/skel.tmLanguage.json',
     'syntaxes/coords.tmLanguage.json',
+    'moves-language-configuration.json',
+    'syntaxes/moves.tmLanguage.json',
     'node_modules/vscode-languageclient/lib/node/main.js',
   ]) {
     assert.ok(files.includes(f), `${f} is not packaged`);
