@@ -26,6 +26,9 @@ pub struct RunCommand {
     pub coords: Option<PathBuf>,
     /// The script; `-` reads standard input.
     pub script: PathBuf,
+    /// The script's text, when a program makes it (`skelsim walk`): then `script` is only
+    /// the name diagnostics show, such as `<walk>`, and no file is read.
+    pub script_text: Option<String>,
     /// Where the frames go; `-` is standard output; `None` checks (and runs) without
     /// writing anything.
     pub output: Option<PathBuf>,
@@ -147,7 +150,12 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
         let _ = writeln!(err, "error: `{}` has errors: nothing was run", loaded.name);
         return exit::PROBLEMS;
     }
-    let script_bytes = match read(&command.script) {
+    let script_bytes = match command
+        .script_text
+        .as_ref()
+        .map(|t| Ok(t.as_bytes().to_vec()))
+        .unwrap_or_else(|| read(&command.script))
+    {
         Ok(b) => b,
         Err(e) => {
             let _ = writeln!(

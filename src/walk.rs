@@ -53,20 +53,11 @@ pub fn run(command: &WalkCommand, err: &mut dyn Write) -> i32 {
         }
     });
     let text = script(command, &program);
-    let dir = std::env::temp_dir().join(format!("skelsim-walk-{}", std::process::id()));
-    if let Err(e) = std::fs::create_dir_all(&dir) {
-        let _ = writeln!(err, "error: cannot create `{}`: {e}", dir.display());
-        return crate::exit::USAGE_OR_IO;
-    }
-    let path = dir.join(format!("{program}.moves"));
-    if let Err(e) = std::fs::write(&path, &text) {
-        let _ = writeln!(err, "error: cannot write `{}`: {e}", path.display());
-        return crate::exit::USAGE_OR_IO;
-    }
     let run = RunCommand {
         figure: command.figure.clone(),
         coords: command.coords.clone(),
-        script: path.clone(),
+        script: PathBuf::from(format!("<{program}>")),
+        script_text: Some(text),
         output: Some(command.output.clone()),
         frames_format: FramesFormat::Json,
         fps: command.fps,
@@ -77,7 +68,6 @@ pub fn run(command: &WalkCommand, err: &mut dyn Write) -> i32 {
         progress: false,
     };
     let code = crate::sim::run(&run, err);
-    let _ = std::fs::remove_dir_all(&dir);
     if code != 0 {
         return code;
     }

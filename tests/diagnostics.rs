@@ -21,7 +21,13 @@ use std::path::{Path, PathBuf};
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/diagnostics");
 
 /// Codes no fixture can produce: they are about reading files, not their contents.
-const UNTESTABLE: &[Code] = &[Code::UnreadableFile, Code::FileTooLarge];
+/// W0412 is the language server's (a script with no figure to check it against): it is
+/// tested in crates/skel-lsp/tests/moves.rs.
+const UNTESTABLE: &[Code] = &[
+    Code::UnreadableFile,
+    Code::FileTooLarge,
+    Code::NoFigureForScript,
+];
 
 /// Fixtures with more diagnostics than this are snapshotted as a count per code plus the
 /// first and last few diagnostics (the too-many-syntax-errors fixture has a thousand).

@@ -379,6 +379,7 @@ fn main() {
                 figure,
                 coords,
                 script,
+                script_text: None,
                 output: if check { None } else { output },
                 frames_format: match format {
                     FramesArg::Json => FramesFormat::Json,

@@ -94,6 +94,7 @@ codes! {
     TooManyFrames = "E0409", "too-many-frames", Error, "A script that would produce more frames than the limit.";
     NestedTooDeeply = "E0410", "nested-too-deeply", Error, "Blocks in a movement script nested more than 64 deep.";
     NotAllowedTogether = "E0411", "not-allowed-together", Error, "A statement inside a `together` block that is not a bend or a pivot.";
+    NoFigureForScript = "W0412", "no-figure-for-script", Warning, "The language server found no figure for a movement script (no `NAME.skel` beside `NAME-anything.moves`, no bundled `NAME`): only its syntax is checked.";
     RequestShortened = "W0501", "request-shortened", Warning, "A request shortened to the largest angle that keeps every joint within its constraints.";
     PivotsOffAxis = "E0502", "pivots-off-axis", Error, "Pivot joints that do not all lie on the axis of rotation.";
     PivotDetaches = "E0503", "pivot-detaches", Error, "A local pivot that would pull a joint away from its parent, stretching a segment.";

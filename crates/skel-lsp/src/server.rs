@@ -94,6 +94,9 @@ impl ScriptSnapshot {
                 Diagnostic {
                     range: Range::default(),
                     severity: Some(DiagnosticSeverity::WARNING),
+                    code: Some(NumberOrString::String(
+                        skel_diagnostics::Code::NoFigureForScript.as_str().to_string(),
+                    )),
                     source: Some("skel".to_string()),
                     message: format!(
                         "no figure for this script: looked for {} in its folder, and no bundled figure ({}) has its name; only the syntax is checked\nhelp: a script `NAME.moves` or `NAME-anything.moves` moves `NAME.skel` beside it, or the bundled figure `NAME`",

@@ -309,7 +309,12 @@ async fn a_script_with_no_figure_says_what_it_looked_for() {
     s.open(&script, "bend knee x 10\nbend (\n").await;
     let got = s.wait_for_version(&script, Some(1), T).await;
     let first = &got.diagnostics[0];
-    assert_eq!(first.code, None);
+    assert_eq!(
+        first.code,
+        Some(tower_lsp_server::ls_types::NumberOrString::String(
+            "W0412".to_string()
+        ))
+    );
     assert_eq!(
         first.range,
         tower_lsp_server::ls_types::Range::default(),
