@@ -195,6 +195,15 @@ fn usage_problems_exit_2() {
         .args(["-o", "x.json"])
         .assert()
         .code(2);
+    for fps in ["0", "-3", "nan", "inf"] {
+        skelsim()
+            .args(["run", "human"])
+            .arg(&script)
+            .args(["-o", "x.json", "--fps", fps])
+            .assert()
+            .code(2)
+            .stderr(predicates::str::contains("frames per second"));
+    }
 }
 
 #[test]

@@ -71,7 +71,7 @@ enum Command {
         #[arg(long, value_name = "FORMAT", default_value = "json")]
         format: FramesArg,
         /// Playback rate recorded in the frames, frames per second.
-        #[arg(long, default_value_t = 30.0)]
+        #[arg(long, default_value_t = 30.0, value_parser = parse_fps)]
         fps: f64,
         /// A request shortened by a constraint is an error, not a warning.
         #[arg(long)]
@@ -147,10 +147,10 @@ enum Command {
         #[arg(long, value_name = "X,Y,Z", value_parser = parse_point)]
         target: Option<[f64; 3]>,
         /// The perspective camera's vertical field of view, degrees.
-        #[arg(long, value_name = "DEGREES", default_value_t = 35.0)]
+        #[arg(long, value_name = "DEGREES", default_value_t = 35.0, value_parser = parse_fov)]
         fov: f64,
         /// Frames per second of animations (default: the frames file's).
-        #[arg(long)]
+        #[arg(long, value_parser = parse_fps)]
         fps: Option<f64>,
     },
     /// Move a figure by hand: type script statements one at a time, plus show, undo, frames,
@@ -170,7 +170,7 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: Option<PathBuf>,
         /// Playback rate recorded in written frames.
-        #[arg(long, default_value_t = 30.0)]
+        #[arg(long, default_value_t = 30.0, value_parser = parse_fps)]
         fps: f64,
         /// When to colour output.
         #[arg(long, value_name = "WHEN", default_value = "auto")]
@@ -203,7 +203,7 @@ enum Command {
         #[arg(long)]
         cadence: Option<f64>,
         /// Frames per second.
-        #[arg(long, default_value_t = 30.0)]
+        #[arg(long, default_value_t = 30.0, value_parser = parse_fps)]
         fps: f64,
         /// Fit the walk into this many frames (the paper's sequence has 88).
         #[arg(long, value_name = "N")]
@@ -270,6 +270,22 @@ fn parse_point(text: &str) -> Result<[f64; 3], String> {
     match parts[..] {
         [x, y, z] if parts.iter().all(|v| v.is_finite()) => Ok([x, y, z]),
         _ => Err("expected three finite numbers, x,y,z".to_string()),
+    }
+}
+
+/// A frame rate: a positive number of frames per second, at most 1000.
+fn parse_fps(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 && v <= 1000.0 => Ok(v),
+        _ => Err("expected frames per second, a number above 0 and at most 1000".to_string()),
+    }
+}
+
+/// A perspective camera's field of view: 1 to 170 degrees.
+fn parse_fov(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if (1.0..=170.0).contains(&v) => Ok(v),
+        _ => Err("expected degrees, from 1 to 170".to_string()),
     }
 }
 
@@ -371,10 +387,6 @@ fn main() {
             message_format: messages,
             color,
         } => {
-            if !(fps.is_finite() && fps > 0.0) {
-                eprintln!("error: --fps must be a positive number");
-                std::process::exit(skel::exit::USAGE_OR_IO);
-            }
             let command = RunCommand {
                 figure,
                 coords,
@@ -418,10 +430,6 @@ fn main() {
             fov,
             fps,
         } => {
-            if fps.is_some_and(|f| !(f.is_finite() && f > 0.0)) || !(1.0..=170.0).contains(&fov) {
-                eprintln!("error: --fps must be a positive number and --fov 1 to 170 degrees");
-                std::process::exit(skel::exit::USAGE_OR_IO);
-            }
             use skel::render::{Mode, RenderCommand, Views};
             let perspective = skel_render::View::Perspective {
                 eye: eye.map(glam::DVec3::from),
@@ -471,10 +479,6 @@ fn main() {
             fps,
             color,
         } => {
-            if !(fps.is_finite() && fps > 0.0) {
-                eprintln!("error: --fps must be a positive number");
-                std::process::exit(skel::exit::USAGE_OR_IO);
-            }
             let command = ReplCommand {
                 figure,
                 coords,

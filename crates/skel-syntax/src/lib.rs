@@ -127,19 +127,22 @@ fn finish(
         unclosed_at_eof(diagnostics, &lexer.unclosed, text, file);
     }
     if let Some(at) = lexer.stopped_at {
-        diagnostics.push(
-            Diagnostic::new(
-                Code::UnexpectedToken,
-                format!(
-                    "too many syntax errors ({}): the rest of the file was not parsed",
-                    lexer::MAX_RECOVERIES
-                ),
-                Label::new(Span::new(file, at..at), "parsing stopped here"),
-            )
-            .with_help("fix the errors above and check again"),
-        );
+        diagnostics.push(stopped_early(file, at));
     }
     skel_diagnostics::sort_diagnostics(diagnostics);
+}
+
+/// The diagnostic for a parse the lexer ended early, past [`lexer::MAX_RECOVERIES`] errors.
+pub(crate) fn stopped_early(file: FileId, at: usize) -> Diagnostic {
+    Diagnostic::new(
+        Code::UnexpectedToken,
+        format!(
+            "too many syntax errors ({}): the rest of the file was not parsed",
+            lexer::MAX_RECOVERIES
+        ),
+        Label::new(Span::new(file, at..at), "parsing stopped here"),
+    )
+    .with_help("fix the errors above and check again")
 }
 
 /// How many unclosed openers get a diagnostic each before the rest are summarised.

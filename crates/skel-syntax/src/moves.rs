@@ -8,7 +8,7 @@
 //! Every block (`repeat`, `together`) still open at the end of the file is closed there by a
 //! zero-width `end`, with one diagnostic, as the skeleton lexer does for `begin`.
 
-use crate::lexer::{self, BadKind, Comment, Lexer, Tok};
+use crate::lexer::{BadKind, Comment, Lexer, Tok};
 use crate::tree::{Word, WordKind};
 use lalrpop_util::{ErrorRecovery, ParseError};
 use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
@@ -303,7 +303,7 @@ pub(crate) type Recovery = ErrorRecovery<usize, MTok, std::convert::Infallible>;
 pub struct MovesBuilder<'a> {
     text: &'a str,
     file: FileId,
-    /// Shared with the lexer, which stops early past [`lexer::MAX_RECOVERIES`].
+    /// Shared with the lexer, which stops early past [`crate::lexer::MAX_RECOVERIES`].
     recoveries: &'a std::cell::Cell<u32>,
     tree: MovesTree,
     /// Finished statements not yet adopted by a block.
@@ -544,17 +544,7 @@ pub fn parse_moves(text: &str, file: FileId) -> ParsedMoves {
         );
     }
     if let Some(at) = stopped_at {
-        diagnostics.push(
-            Diagnostic::new(
-                Code::UnexpectedToken,
-                format!(
-                    "too many syntax errors ({}): the rest of the file was not parsed",
-                    lexer::MAX_RECOVERIES
-                ),
-                Label::new(Span::new(file, at..at), "parsing stopped here"),
-            )
-            .with_help("fix the errors above and check again"),
-        );
+        diagnostics.push(crate::stopped_early(file, at));
     }
     skel_diagnostics::sort_diagnostics(&mut diagnostics);
     let mut tree = builder.tree;
