@@ -195,11 +195,11 @@ fn usage_problems_exit_2() {
         .args(["-o", "x.json"])
         .assert()
         .code(2);
-    for fps in ["0", "-3", "nan", "inf"] {
+    for fps in ["--fps=0", "--fps=-3", "--fps=nan", "--fps=inf"] {
         skelsim()
             .args(["run", "human"])
             .arg(&script)
-            .args(["-o", "x.json", "--fps", fps])
+            .args(["-o", "x.json", fps])
             .assert()
             .code(2)
             .stderr(predicates::str::contains("frames per second"));
