@@ -13,7 +13,6 @@ use skel_diagnostics::Diagnostic;
 use skel_model::display::{binary_tree, joint_tree};
 use skel_model::Checked;
 use skel_report::{render, Format, SourceMap};
-use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 /// Every case runs on a stack this small: an input-driven recursion would overflow it.
@@ -30,30 +29,9 @@ const FORMATS: [Format; 4] = [
     Format::Human { color: true },
 ];
 
-/// Runs `f` in a thread with a small stack; fails if it panics, overflows or exceeds the
-/// deadline (a hung thread is left behind, and the test fails instead of hanging).
+/// Runs `f` on a small stack, within the deadline (see [`skel_testkit::bounded`]).
 fn bounded<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send + 'static) -> T {
-    let (send, receive) = mpsc::channel();
-    let handle = std::thread::Builder::new()
-        .name(what.to_string())
-        .stack_size(SMALL_STACK)
-        .spawn(move || {
-            let _ = send.send(f());
-        })
-        .expect("spawn a test thread");
-    match receive.recv_timeout(DEADLINE) {
-        Ok(value) => {
-            let _ = handle.join();
-            value
-        }
-        Err(mpsc::RecvTimeoutError::Disconnected) => match handle.join() {
-            Err(panic) => std::panic::resume_unwind(panic),
-            Ok(()) => unreachable!("the thread ended without a result"),
-        },
-        Err(mpsc::RecvTimeoutError::Timeout) => {
-            panic!("{what}: no result after {DEADLINE:?} (a hang?)")
-        }
-    }
+    skel_testkit::bounded(what, SMALL_STACK, DEADLINE, f)
 }
 
 /// What one file gave: its diagnostics and every rendering of them.

@@ -11,7 +11,6 @@ use proptest::sample::Index;
 use skel_diagnostics::{Code, Diagnostic, FileId, Span};
 use skel_model::display::{binary_tree, joint_tree};
 use skel_model::{apply_coords_text, check_skeleton, Checked, NO_PARENT};
-use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 const SKEL: FileId = FileId(0);
@@ -70,30 +69,9 @@ const COORD_FILES: &[(&str, &str)] = &[
     ),
 ];
 
-/// Runs `f` in a thread with a small stack; fails if it panics, overflows or exceeds the
-/// deadline (a hung thread is left behind, and the test fails instead of hanging).
+/// Runs `f` on a small stack, within the deadline (see [`skel_testkit::bounded`]).
 fn bounded<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send + 'static) -> T {
-    let (send, receive) = mpsc::channel();
-    let handle = std::thread::Builder::new()
-        .name(what.to_string())
-        .stack_size(SMALL_STACK)
-        .spawn(move || {
-            let _ = send.send(f());
-        })
-        .expect("spawn a test thread");
-    match receive.recv_timeout(DEADLINE) {
-        Ok(value) => {
-            let _ = handle.join();
-            value
-        }
-        Err(mpsc::RecvTimeoutError::Disconnected) => match handle.join() {
-            Err(panic) => std::panic::resume_unwind(panic),
-            Ok(()) => unreachable!("the thread ended without a result"),
-        },
-        Err(mpsc::RecvTimeoutError::Timeout) => {
-            panic!("{what}: no result after {DEADLINE:?} (a hang?)")
-        }
-    }
+    skel_testkit::bounded(what, SMALL_STACK, DEADLINE, f)
 }
 
 // ---- Invariants ----
@@ -329,14 +307,7 @@ fn token_soup() -> impl Strategy<Value = Vec<u8>> {
     })
 }
 
-#[derive(Clone, Debug)]
-enum Mutation {
-    Delete { at: Index, len: usize },
-    Insert { at: Index, bytes: Vec<u8> },
-    Duplicate { at: Index, len: usize },
-    Swap { a: Index, b: Index, len: usize },
-    Replace { at: Index, byte: u8 },
-}
+use skel_testkit::{apply, Mutation};
 
 fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
@@ -347,40 +318,6 @@ fn mutation() -> impl Strategy<Value = Mutation> {
         2 => (any::<Index>(), any::<Index>(), 1usize..100).prop_map(|(a, b, len)| Mutation::Swap { a, b, len }),
         2 => (any::<Index>(), any::<u8>()).prop_map(|(at, byte)| Mutation::Replace { at, byte }),
     ]
-}
-
-fn apply(bytes: &mut Vec<u8>, mutation: &Mutation) {
-    let n = bytes.len();
-    let pos = |i: &Index| if n == 0 { 0 } else { i.index(n + 1) };
-    match mutation {
-        Mutation::Delete { at, len } => {
-            let at = pos(at);
-            bytes.drain(at..(at + len).min(n));
-        }
-        Mutation::Insert { at, bytes: new } => {
-            let at = pos(at);
-            bytes.splice(at..at, new.iter().copied());
-        }
-        Mutation::Duplicate { at, len } => {
-            let at = pos(at);
-            let copy = bytes[at..(at + len).min(n)].to_vec();
-            bytes.splice(at..at, copy);
-        }
-        Mutation::Swap { a, b, len } => {
-            let (a, b) = (pos(a), pos(b));
-            let (a, b) = (a.min(b), a.max(b));
-            let len = (*len).min(b - a).min(n - b);
-            let first = bytes[a..a + len].to_vec();
-            let second = bytes[b..b + len].to_vec();
-            bytes[a..a + len].copy_from_slice(&second);
-            bytes[b..b + len].copy_from_slice(&first);
-        }
-        Mutation::Replace { at, byte } => {
-            if n > 0 {
-                bytes[at.index(n)] = *byte;
-            }
-        }
-    }
 }
 
 fn mutate(text: &str, mutations: &[Mutation]) -> Vec<u8> {
