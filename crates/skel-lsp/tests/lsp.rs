@@ -25,16 +25,6 @@ begin body
 end
 ";
 
-const LEG_COORDS: &str = "body:    0.000 1.000 0.000;
-pelvis:  0.000 0.970 0.000;
-l_hip:   0.090 0.920 0.000;
-l_knee:  0.090 0.500 0.010;
-l_ankle: 0.090 0.080 0.000;
-l_toe:   0.105 0.000 0.200;
-r_hip:  -0.090 0.920 0.000;
-r_knee: -0.090 0.500 0.010;
-";
-
 const T: Duration = TIMEOUT;
 
 async fn leg_server() -> (Server, Figure) {
