@@ -72,6 +72,9 @@ const PELVIS_ROTATION: f64 = 4.0;
 const PELVIS_LIST: f64 = 4.0;
 const ARM_SWING: f64 = 15.0;
 const ELBOW_FLEXION: f64 = 12.0;
+/// How far inside its range (degrees) a planned ankle angle keeps: the processor's angles
+/// differ from the plan's by the pelvis's motion and rounding.
+const RANGE_MARGIN: f64 = 0.5;
 
 /// A leg's measured geometry.
 #[derive(Clone, Debug)]
@@ -119,11 +122,16 @@ impl Geometry {
         let cos = ((r2 - l1 * l1 - l2 * l2) / (2.0 * c)).clamp(-1.0, 1.0);
         let a = cos.acos().to_degrees();
         let (plus, minus) = (delta + a, delta - a);
+        // A knee that can bend one way only (the dragon's) has one branch in its range:
+        // a stance keeps to the one nearest the knee now among those in range.
+        let inside = |k: f64| k >= self.kmin - 1e-9 && k <= self.kmax + 1e-9;
         let k = if stance {
-            if (plus - current).abs() <= (minus - current).abs() {
-                plus
-            } else {
-                minus
+            let nearer = (plus - current).abs() <= (minus - current).abs();
+            match (inside(plus), inside(minus)) {
+                (true, false) => plus,
+                (false, true) => minus,
+                _ if nearer => plus,
+                _ => minus,
             }
         } else if self.sign > 0.0 {
             plus
@@ -134,6 +142,19 @@ impl Geometry {
         let v = add(self.thigh, rot(k, self.shank));
         let t = wrap(d.1.atan2(d.0).to_degrees() - v.1.atan2(v.0).to_degrees());
         (t, k)
+    }
+}
+
+/// The ankle's x range, [`RANGE_MARGIN`] inside its bounds (unbounded if free).
+fn ankle_range(figure: &Figure, leg: &Leg) -> (f64, f64) {
+    match figure.axes[leg.ankle as usize]
+        .get(Axis::X)
+        .map(|d| d.range)
+    {
+        Some(AngleRange::Limited { min, max }) => {
+            (min.min(max) + RANGE_MARGIN, min.max(max) - RANGE_MARGIN)
+        }
+        _ => (f64::NEG_INFINITY, f64::INFINITY),
     }
 }
 
@@ -230,10 +251,113 @@ pub struct Plan {
     strikes: Vec<f64>,
     /// Relative velocity (speed over leg length, per second).
     pub relative_velocity: f64,
+    /// The highest hip's height above the ground at rest.
+    pub leg_length: f64,
 }
 
 impl Plan {
+    /// The walk a gait asks for. An explicit stride must fit the legs' ranges (see
+    /// [`Plan::range_fault`]); the default is the longest of 0.76 × the leg length, shrunk
+    /// by 5% at a time, whose planned stances fit them.
     pub fn new(figure: &Figure, gait: Gait) -> Result<Plan, String> {
+        if gait.stride > 0.0 {
+            let plan = Plan::build(figure, gait)?;
+            return match plan.range_fault(figure) {
+                None => Ok(plan),
+                Some(fault) => Err(format!(
+                    "a stride of {} is more than the legs allow: {fault}{}",
+                    crate::run::round(plan.stride),
+                    plan.longest_stride(figure)
+                        .map(|s| format!(
+                            "; the longest that fits is about {}",
+                            crate::run::round(s)
+                        ))
+                        .unwrap_or_default()
+                )),
+            };
+        }
+        let mut plan = Plan::build(figure, gait.clone())?;
+        let first = plan.range_fault(figure);
+        let Some(first) = first else {
+            return Ok(plan);
+        };
+        match plan.longest_stride(figure) {
+            Some(stride) => {
+                plan = Plan::build(figure, Gait { stride, ..gait })?;
+                Ok(plan)
+            }
+            None => Err(format!(
+                "no stride fits the legs' ranges: at {}, {first}",
+                crate::run::round(plan.stride)
+            )),
+        }
+    }
+
+    /// The longest stride, from this plan's down by 5% at a time to a tenth of the leg
+    /// length, whose planned stances fit the legs' ranges.
+    fn longest_stride(&self, figure: &Figure) -> Option<f64> {
+        let mut stride = self.stride.min(0.76 * self.leg_length);
+        while stride >= 0.1 * self.leg_length {
+            let gait = Gait {
+                stride,
+                ..self.gait.clone()
+            };
+            if let Ok(plan) = Plan::build(figure, gait) {
+                if plan.range_fault(figure).is_none() {
+                    return Some(stride);
+                }
+            }
+            stride *= 0.95;
+        }
+        None
+    }
+
+    /// The first joint angle of a supporting leg, over the planned walk, that its range
+    /// does not allow: the ankle's pitch (foot pitch less the shank's), or a foot out of
+    /// the knee's reach. Swinging legs keep their ankles in range by construction.
+    fn range_fault(&self, figure: &Figure) -> Option<String> {
+        let samples = (100.0 * self.duration / self.cycle).ceil().max(50.0) as u32;
+        let mut knees: Vec<f64> = vec![0.0; self.gait.legs.len()];
+        for i in 0..=samples {
+            let t = self.duration * f64::from(i) / f64::from(samples);
+            let height = self.height(t);
+            for (l, leg) in self.gait.legs.iter().enumerate() {
+                let plan = self.foot(l, t);
+                if plan.support.is_none() {
+                    continue;
+                }
+                let g = &self.geometry[l];
+                let d = yz(plan.ankle - self.hip_target(l, t, height));
+                let (thigh, knee) = g.solve(d, knees[l], true);
+                knees[l] = knee;
+                let reached = add(rot(thigh, g.thigh), rot(thigh + knee, g.shank));
+                let miss = (reached.0 - d.0).hypot(reached.1 - d.1);
+                if miss > 1e-6 * self.leg_length {
+                    return Some(format!(
+                        "`{}` cannot reach its foot at {:.2} s (by {:.2e})",
+                        figure.name(leg.knee),
+                        t,
+                        miss
+                    ));
+                }
+                let a = plan.foot - thigh - knee;
+                let (lo, hi) = ankle_range(figure, leg);
+                if a < lo || a > hi {
+                    return Some(format!(
+                        "`{}` would turn to {}° about x at {:.2} s, outside {}…{}",
+                        figure.name(leg.ankle),
+                        crate::run::round(a),
+                        t,
+                        crate::run::round(lo - RANGE_MARGIN),
+                        crate::run::round(hi + RANGE_MARGIN)
+                    ));
+                }
+            }
+        }
+        None
+    }
+
+    fn build(figure: &Figure, gait: Gait) -> Result<Plan, String> {
         let pos = |j: JointId| DVec3::from(figure.positions[j as usize]);
         if gait.legs.is_empty() {
             return Err("a walk needs legs".into());
@@ -369,6 +493,7 @@ impl Plan {
             ground,
             strikes,
             relative_velocity: rv,
+            leg_length,
         };
         // The height the walk oscillates about: as high as every foot can reach through a
         // whole cycle of steady walking.
@@ -648,15 +773,8 @@ impl Plan {
         let b = angle_at(s.land, after);
         let e = smooth((t - s.lift) / (s.land - s.lift));
         let alpha = a + (b - a) * e;
-        match figure.axes[self.gait.legs[leg].ankle as usize]
-            .get(Axis::X)
-            .map(|d| d.range)
-        {
-            Some(AngleRange::Limited { min, max }) => {
-                alpha.clamp(min.min(max) + 0.5, min.max(max) - 0.5)
-            }
-            _ => alpha,
-        }
+        let (lo, hi) = ankle_range(figure, &self.gait.legs[leg]);
+        alpha.clamp(lo, hi)
     }
 
     /// How high above the ground a swinging foot's lowest joint keeps at `t`.
@@ -709,6 +827,8 @@ pub struct Walk {
     pub shortened: u32,
     pub limit: Option<Limit>,
     now: f64,
+    /// The primary leg of the last frame.
+    last_primary: Option<usize>,
 }
 
 impl Walk {
@@ -722,6 +842,7 @@ impl Walk {
             shortened: 0,
             limit: None,
             now: 0.0,
+            last_primary: None,
         })
     }
 
@@ -745,6 +866,84 @@ impl Walk {
         Ok(())
     }
 
+    /// Moves leg `i` by local bends of hip, knee, ankle (and ball of the foot) so that its
+    /// foot is where `plan` puts it: still, if it supports; on its path, if it swings.
+    fn place(
+        &mut self,
+        sim: &mut Processor,
+        i: usize,
+        plan: FootPlan,
+        t: f64,
+    ) -> Result<(), (Request, Refusal)> {
+        let leg = self.plan.gait.legs[i].clone();
+        let leg = &leg;
+        let mut plan = plan;
+        let g = self.plan.geometry[i].clone();
+        let hip = sim.position(leg.hip);
+        let knee_now = sim.angles(leg.knee)[0];
+        let (mut thigh, mut knee) = g.solve(yz(plan.ankle - hip), knee_now, plan.support.is_some());
+        if plan.support.is_none() {
+            // In the air the ankle's angle, not the foot's pitch, goes from its value at
+            // the lift to its value at the heel strike; the ankle rises if a toe would
+            // touch the ground.
+            // A foot that cannot roll (no ball and toe) keeps the pitch its plan
+            // gives it instead, as far as the ankle's range allows.
+            let rolls = leg.ball.is_some() && leg.toe.is_some();
+            let pitch = plan.foot;
+            let (lo, hi) = ankle_range(sim.figure(), leg);
+            let swing_alpha = self.plan.swing_ankle(i, t, sim.figure());
+            let alpha_for = |thigh: f64, knee: f64| {
+                if rolls {
+                    swing_alpha
+                } else {
+                    (pitch - thigh - knee).clamp(lo, hi)
+                }
+            };
+            let mut alpha = alpha_for(thigh, knee);
+            let floor = self.plan.ground + self.plan.clearance(i, t);
+            for _ in 0..4 {
+                alpha = alpha_for(thigh, knee);
+                plan.foot = thigh + knee + alpha;
+                plan.toes = plan.foot + self.plan.swing_toes(i, t);
+                let lowest = self
+                    .plan
+                    .foot_points(i, plan.ankle, plan.foot, plan.toes)
+                    .fold(f64::INFINITY, f64::min);
+                if lowest >= floor - 1e-12 {
+                    break;
+                }
+                plan.ankle.y += floor - lowest + 1e-9;
+                (thigh, knee) = g.solve(yz(plan.ankle - hip), knee_now, false);
+            }
+            plan.foot = thigh + knee + alpha;
+        }
+        let parent = sim.figure().parent[leg.hip as usize];
+        let pframe = if parent == NO_PARENT {
+            DQuat::IDENTITY
+        } else {
+            sim.pose().frames[parent as usize]
+        };
+        let relative = pframe.inverse() * DQuat::from_rotation_x(thigh.to_radians());
+        let axes = sim.figure().axes[leg.hip as usize];
+        let mut previous = [0.0; 3];
+        previous[..axes.len()].copy_from_slice(sim.angles(leg.hip));
+        let target = rotation::decompose(relative, &axes, previous);
+        for (slot, decl) in axes.iter().enumerate() {
+            let d = target.angles[slot] - sim.angles(leg.hip)[slot];
+            self.issue(sim, Request::bend(leg.hip, decl.axis, d))?;
+        }
+        let d = knee - sim.angles(leg.knee)[0];
+        self.issue(sim, Request::bend(leg.knee, Axis::X, d))?;
+        let ankle_x = plan.foot - (thigh + knee);
+        let d = ankle_x - sim.angles(leg.ankle)[0];
+        self.issue(sim, Request::bend(leg.ankle, Axis::X, d))?;
+        if let Some(ball) = leg.ball {
+            let d = (plan.toes - plan.foot) - sim.angles(ball)[0];
+            self.issue(sim, Request::bend(ball, Axis::X, d))?;
+        }
+        Ok(())
+    }
+
     /// Frame `frame` (0-based) of the walk's frames.
     pub fn step(&mut self, sim: &mut Processor, frame: u32) -> Result<(), (Request, Refusal)> {
         let t = f64::from(frame + 1) * self.plan.duration / f64::from(self.frames.max(1));
@@ -754,7 +953,13 @@ impl Walk {
         let feet: Vec<FootPlan> = (0..legs.len()).map(|l| self.plan.foot(l, t)).collect();
         let primary = self.plan.primary(t);
         let body = self.body;
-        // 1. The primary leg, from the ground up, by global pivots.
+        // 1. The primary leg, from the ground up, by global pivots. A leg that has just
+        // become the primary (it has just landed) is first set on its planned place: the
+        // pivots keep its foot wherever the last frame of its swing left it.
+        if let Some(p) = primary.filter(|&p| Some(p) != self.last_primary) {
+            self.place(sim, p, feet[p], t)?;
+        }
+        self.last_primary = primary;
         if let Some(p) = primary {
             let leg = &legs[p];
             let plan = feet[p];
@@ -803,60 +1008,9 @@ impl Walk {
             }
         }
         // 3. The other legs by local bends.
-        for (i, leg) in legs.iter().enumerate() {
-            if Some(i) == primary {
-                continue;
-            }
-            let mut plan = feet[i];
-            let g = self.plan.geometry[i].clone();
-            let hip = sim.position(leg.hip);
-            let knee_now = sim.angles(leg.knee)[0];
-            let (mut thigh, mut knee) =
-                g.solve(yz(plan.ankle - hip), knee_now, plan.support.is_some());
-            if plan.support.is_none() {
-                // In the air the ankle's angle, not the foot's pitch, goes from its value at
-                // the lift to its value at the heel strike; the ankle rises if a toe would
-                // touch the ground.
-                let alpha = self.plan.swing_ankle(i, t, sim.figure());
-                let floor = self.plan.ground + self.plan.clearance(i, t);
-                for _ in 0..4 {
-                    plan.foot = thigh + knee + alpha;
-                    plan.toes = plan.foot + self.plan.swing_toes(i, t);
-                    let lowest = self
-                        .plan
-                        .foot_points(i, plan.ankle, plan.foot, plan.toes)
-                        .fold(f64::INFINITY, f64::min);
-                    if lowest >= floor - 1e-12 {
-                        break;
-                    }
-                    plan.ankle.y += floor - lowest + 1e-9;
-                    (thigh, knee) = g.solve(yz(plan.ankle - hip), knee_now, false);
-                }
-                plan.foot = thigh + knee + alpha;
-            }
-            let parent = sim.figure().parent[leg.hip as usize];
-            let pframe = if parent == NO_PARENT {
-                DQuat::IDENTITY
-            } else {
-                sim.pose().frames[parent as usize]
-            };
-            let relative = pframe.inverse() * DQuat::from_rotation_x(thigh.to_radians());
-            let axes = sim.figure().axes[leg.hip as usize];
-            let mut previous = [0.0; 3];
-            previous[..axes.len()].copy_from_slice(sim.angles(leg.hip));
-            let target = rotation::decompose(relative, &axes, previous);
-            for (slot, decl) in axes.iter().enumerate() {
-                let d = target.angles[slot] - sim.angles(leg.hip)[slot];
-                self.issue(sim, Request::bend(leg.hip, decl.axis, d))?;
-            }
-            let d = knee - sim.angles(leg.knee)[0];
-            self.issue(sim, Request::bend(leg.knee, Axis::X, d))?;
-            let ankle_x = plan.foot - (thigh + knee);
-            let d = ankle_x - sim.angles(leg.ankle)[0];
-            self.issue(sim, Request::bend(leg.ankle, Axis::X, d))?;
-            if let Some(ball) = leg.ball {
-                let d = (plan.toes - plan.foot) - sim.angles(ball)[0];
-                self.issue(sim, Request::bend(ball, Axis::X, d))?;
+        for (i, &foot) in feet.iter().enumerate() {
+            if Some(i) != primary {
+                self.place(sim, i, foot, t)?;
             }
         }
         // 4. Arms, opposite to the legs.

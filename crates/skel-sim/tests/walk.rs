@@ -195,21 +195,148 @@ fn the_human_walks_at_default_parameters() {
     assert_eq!(m.violations, 0);
 }
 
-/// FIXME: the tripod gait is not right yet. The processor shortens its requests at the
-/// dragon's wrists (their x range is -60..45), so the run reports W0501 and the feet do not
-/// stay on the ground. This test asserts that known failure, and so fails, to be rewritten
-/// with the criteria (three feet down in every frame, slip under 1% of the stride,
-/// no joint below the ground, no joint out of range), when the tripod is fixed.
-#[test]
-fn the_dragon_tripod_is_still_shortened_at_the_wrists() {
-    let (sim, _frames, diagnostics) = run_reporting(dragon(), "tripod steps 6\n");
+/// The walk's plan for a script's first call: the stride it chose (an input, like the
+/// steps), not anything measured.
+fn planned_stride(sim: &Processor, script: &str) -> f64 {
+    let (program, _) = check_moves(script, FileId(2), sim.figure(), ScriptOptions::default());
+    let Some(skel_sim::Op::Call { call, .. }) = program.ops.first() else {
+        panic!("a motor program call")
+    };
+    skel_sim::walk::Plan::new(sim.figure(), skel_sim::walk::gait_of(call))
+        .unwrap()
+        .stride
+}
+
+/// Each foot's contact joints: those of the ankle's subtree on the ground at rest.
+fn contacts(sim: &Processor, ankles: &[&str], tolerance: f64) -> Vec<Vec<usize>> {
+    let pose = sim.initial_pose();
+    let ground = pose
+        .positions
+        .iter()
+        .map(|p| p.y)
+        .fold(f64::INFINITY, f64::min);
+    ankles
+        .iter()
+        .map(|a| {
+            sim.figure()
+                .subtree(id(sim, a))
+                .map(|j| j as usize)
+                .filter(|&j| pose.positions[j].y <= ground + tolerance)
+                .collect()
+        })
+        .collect()
+}
+
+const DRAGON_ANKLES: &[&str] = &[
+    "l_fwrist", "r_fwrist", "l_mwrist", "r_mwrist", "l_hankle", "r_hankle",
+];
+
+/// The criteria for the dragon, from the frames of `script`.
+fn check_tripod(script: &str) {
+    let (sim, frames) = run(dragon(), script);
+    let stride = planned_stride(&dragon(), script);
+    let steps: f64 = script
+        .split_whitespace()
+        .skip_while(|w| *w != "steps")
+        .nth(1)
+        .map_or(8.0, |v| v.parse().unwrap());
+    // 1 mm at human scale: the human's hips are 0.92 m above the ground, the dragon's 1.25.
+    let ground = frames[0]
+        .positions
+        .iter()
+        .map(|p| p.y)
+        .fold(f64::INFINITY, f64::min);
+    let leg = sim.initial_pose().positions[id(&sim, "l_hip") as usize].y - ground;
+    let tolerance = 1e-3 * leg / 0.92;
+    let feet = contacts(&sim, DRAGON_ANKLES, tolerance);
     assert!(
-        !diagnostics.is_empty(),
-        "fixed? rewrite this test with the issue's criteria"
+        feet.iter().all(|f| f.len() == 3),
+        "three claws a foot: {feet:?}"
     );
-    for d in &diagnostics {
-        assert_eq!(d.code, skel_diagnostics::Code::RequestShortened, "{d:?}");
-        assert!(d.primary.message.contains("wrist"), "{}", d.primary.message);
-    }
-    let _ = sim;
+    let names: Vec<String> = feet
+        .iter()
+        .flatten()
+        .map(|&j| sim.figure().name(j as u32).to_string())
+        .collect();
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let m = measure(&sim, &frames, &names, tolerance);
+    let expected = steps * stride;
+    // Feet down in every frame: a foot is down when one of its claws is on the ground.
+    let fewest = frames
+        .iter()
+        .map(|pose| {
+            feet.iter()
+                .filter(|f| f.iter().any(|&j| pose.positions[j].y <= ground + tolerance))
+                .count()
+        })
+        .min()
+        .unwrap();
+    // The tripod's counterpart of the pelvis's bob: the body's height has its period at
+    // one step (one tripod's support), half the gait cycle, as a biped's pelvis.
+    let claw = feet[0][1];
+    let down = touchdowns(&frames, claw, ground + tolerance);
+    assert!(
+        down.len() >= 3,
+        "touchdowns of the left front foot: {down:?}"
+    );
+    let cycle = (down[down.len() - 1] - down[0]) as f64 / (down.len() - 1) as f64;
+    let heights: Vec<f64> = frames[down[0]..down[down.len() - 1]]
+        .iter()
+        .map(|p| p.positions[0].y)
+        .collect();
+    let period = dominant_period(&heights);
+    eprintln!(
+        "dragon `{}`: {} frames, stride {stride:.3}; slip {:.3e} ({:.4}% of the stride); lowest {:.3e}; progress {:.4} of {expected:.4} ({:.3}%); fewest feet down {fewest}; cycle {cycle} frames, body period {period:.2} (ratio {:.3}); violations {}",
+        script.trim(),
+        frames.len(),
+        m.slip,
+        100.0 * m.slip / stride,
+        m.lowest,
+        m.progress,
+        100.0 * (m.progress - expected).abs() / expected,
+        cycle / period,
+        m.violations
+    );
+    assert!(m.slip < 0.01 * stride, "slip {}", m.slip);
+    assert!(m.lowest >= -tolerance, "lowest {}", m.lowest);
+    assert!(
+        (m.progress - expected).abs() <= 0.05 * expected,
+        "progress {} of {expected}",
+        m.progress
+    );
+    assert!(fewest >= 3, "a frame with {fewest} feet down");
+    assert!(
+        (cycle / period - 2.0).abs() < 0.15,
+        "cycle {cycle}, body period {period}"
+    );
+    assert_eq!(m.violations, 0);
+}
+
+#[test]
+fn the_dragon_walks_a_tripod_gait() {
+    check_tripod("tripod steps 6\n");
+}
+
+#[test]
+fn the_dragon_walks_a_tripod_gait_at_a_given_stride() {
+    check_tripod("tripod steps 8 stride 0.3\n");
+}
+
+/// A stride longer than the legs' ranges allow is refused before anything runs, with the
+/// longest that fits; the default stride is that longest.
+#[test]
+fn a_tripod_stride_the_wrists_cannot_take_is_refused() {
+    let sim = dragon();
+    let (_, diagnostics) = check_moves(
+        "tripod stride 0.9\n",
+        FileId(2),
+        sim.figure(),
+        ScriptOptions::default(),
+    );
+    assert_eq!(diagnostics.len(), 1, "{diagnostics:?}");
+    let message = &diagnostics[0].message;
+    assert!(message.contains("more than the legs allow"), "{message}");
+    assert!(message.contains("longest that fits"), "{message}");
+    let stride = planned_stride(&sim, "tripod\n");
+    assert!(stride > 0.2 && stride < 0.9, "{stride}");
 }
