@@ -2,7 +2,7 @@
 //! are not reused. `E` codes are errors and `W` codes warnings by default. The hundreds say
 //! where a problem is found: 0xx lexing and parsing, 1xx declarations, 2xx the description,
 //! 3xx coordinate files, 4xx movement scripts, 5xx moving a figure (found while a script
-//! runs), 9xx the files themselves.
+//! runs), 6xx importing motion-capture files (ASF/AMC, BVH), 9xx the files themselves.
 
 use crate::Severity;
 
@@ -98,6 +98,24 @@ codes! {
     RequestShortened = "W0501", "request-shortened", Warning, "A request shortened to the largest angle that keeps every joint within its constraints.";
     PivotsOffAxis = "E0502", "pivots-off-axis", Error, "Pivot joints that do not all lie on the axis of rotation.";
     PivotDetaches = "E0503", "pivot-detaches", Error, "A local pivot that would pull a joint away from its parent, stretching a segment.";
+    MissingSection = "E0601", "missing-section", Error, "An imported file lacks a section or field it needs (ASF `:bonedata`, a bone's `length`, BVH `MOTION`, ...).";
+    UnexpectedInput = "E0602", "unexpected-input", Error, "Text in an imported file that its format does not allow where it stands.";
+    ValueNotANumber = "E0603", "value-not-a-number", Error, "A value in an imported file that is not a finite number (a word, NaN, or infinite where a limit is not expected).";
+    InfiniteLimit = "W0604", "infinite-limit", Warning, "An ASF limit of `inf`: the axis is imported unconstrained.";
+    DuplicateBone = "E0605", "duplicate-bone", Error, "A bone or joint defined twice in an imported file, or given twice in one motion frame.";
+    UnknownBone = "E0606", "unknown-bone", Error, "An imported hierarchy or motion names a bone the skeleton does not define.";
+    HierarchyCycle = "E0607", "hierarchy-cycle", Error, "An ASF `:hierarchy` that gives a bone a second parent or makes it its own ancestor.";
+    BoneNotInHierarchy = "W0608", "bone-not-in-hierarchy", Warning, "A bone of `:bonedata` that the `:hierarchy` never attaches: it is not imported.";
+    DuplicateDof = "E0609", "duplicate-dof", Error, "A degree of freedom (ASF `dof`, BVH channel) listed twice for one bone.";
+    UnknownChannel = "E0610", "unknown-channel", Error, "An ASF `dof` or `order`, or a BVH channel, that is not one of the format's names.";
+    ChannelCountMismatch = "E0611", "channel-count-mismatch", Error, "A BVH `CHANNELS` count that disagrees with the names after it, or ASF `limits` that disagree with `dof`.";
+    WrongValueCount = "E0612", "wrong-value-count", Error, "A motion line with more or fewer values than its bone's channels.";
+    TruncatedMotion = "E0613", "truncated-motion", Error, "Motion that ends early: fewer frames than the file declares, or a frame missing a bone.";
+    FrameOutOfOrder = "E0614", "frame-out-of-order", Error, "An AMC frame number that does not follow the one before it.";
+    MotionOutsideLimits = "W0615", "motion-outside-limits", Warning, "Imported motion turns a joint outside its limits (one warning per joint and axis).";
+    ImportTooLarge = "E0616", "import-too-large", Error, "An imported file with more frames or bones than skel imports.";
+    IgnoredChannel = "W0617", "ignored-channel", Warning, "A translation channel on a joint other than the root (ASF `tx`/`l`, BVH position): skel's joints only turn, so it is ignored.";
+    UnknownSection = "W0618", "unknown-section", Warning, "An ASF section or bone field, or an AMC header, that skel does not know: ignored.";
     UnreadableFile = "E0901", "unreadable-file", Error, "A file that cannot be read.";
     FileTooLarge = "E0902", "file-too-large", Error, "A file larger than 4 GiB.";
 }

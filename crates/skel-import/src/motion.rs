@@ -1,0 +1,131 @@
+//! Collecting motion frame by frame, for both AMC and BVH: a frame starts as a copy of the
+//! one before (so a missing value, already reported, keeps its last value), and angles
+//! outside a joint's limits are counted per joint and axis, to be reported once each.
+
+use crate::diags::Diags;
+use crate::source::{SrcFigure, SrcMotion};
+use glam::DVec3;
+use skel_diagnostics::{Code, Diagnostic, Label, Span};
+use skel_model::AngleRange;
+use std::collections::HashMap;
+
+struct Outside {
+    count: usize,
+    worst: f64,
+    first: Span,
+    range: (f64, f64),
+}
+
+pub(crate) struct Motion {
+    joints: usize,
+    rest_body: DVec3,
+    /// The most joint-frames kept (frames × joints).
+    limit: usize,
+    out: SrcMotion,
+    outside: HashMap<(usize, usize), Outside>,
+}
+
+impl Motion {
+    pub fn new(joints: usize, fps: f64, rest_body: DVec3, limit: usize) -> Motion {
+        Motion {
+            joints,
+            rest_body,
+            limit,
+            out: SrcMotion {
+                fps,
+                body: Vec::new(),
+                angles: Vec::new(),
+            },
+            outside: HashMap::new(),
+        }
+    }
+
+    pub fn frames(&self) -> usize {
+        self.out.frames()
+    }
+
+    /// Starts a frame; `false` (and nothing started) once the limit is reached.
+    pub fn start_frame(&mut self) -> bool {
+        if (self.out.frames() + 1).saturating_mul(self.joints.max(1)) > self.limit {
+            return false;
+        }
+        let n = self.joints;
+        match self.out.body.last().copied() {
+            Some(body) => {
+                self.out.body.push(body);
+                let from = self.out.angles.len() - n;
+                self.out.angles.extend_from_within(from..);
+            }
+            None => {
+                self.out.body.push(self.rest_body);
+                self.out.angles.resize(n, [0.0; 3]);
+            }
+        }
+        true
+    }
+
+    /// Sets an angle of the current frame, in degrees.
+    pub fn angle(&mut self, joint: usize, slot: usize, degrees: f64, range: AngleRange, at: Span) {
+        let base = self.out.angles.len() - self.joints;
+        self.out.angles[base + joint][slot] = degrees;
+        if let AngleRange::Limited { min, max } = range {
+            if !range.contains(degrees) {
+                let excess = if degrees < min {
+                    min - degrees
+                } else {
+                    degrees - max
+                };
+                let entry = self.outside.entry((joint, slot)).or_insert(Outside {
+                    count: 0,
+                    worst: degrees,
+                    first: at,
+                    range: (min, max),
+                });
+                entry.count += 1;
+                let worst_excess = if entry.worst < min {
+                    min - entry.worst
+                } else {
+                    entry.worst - max
+                };
+                if excess > worst_excess {
+                    entry.worst = degrees;
+                }
+            }
+        }
+    }
+
+    /// Sets the body's position along axis `i` in the current frame: the rest position plus
+    /// the translation.
+    pub fn translation(&mut self, i: usize, value: f64) {
+        if let Some(body) = self.out.body.last_mut() {
+            body[i] = self.rest_body[i] + value;
+        }
+    }
+
+    /// The motion, after one warning per joint and axis that went outside its limits.
+    pub fn finish(self, diags: &mut Diags, figure: &SrcFigure) -> SrcMotion {
+        let mut outside: Vec<((usize, usize), Outside)> = self.outside.into_iter().collect();
+        outside.sort_by_key(|(_, o)| o.first.start);
+        for ((joint, slot), o) in outside {
+            let j = &figure.joints[joint];
+            let axis = j.axes.get(slot).map_or('?', |a| a.axis.letter());
+            diags.push(
+                Diagnostic::new(
+                    Code::MotionOutsideLimits,
+                    format!(
+                        "`{}` turns about {axis} outside its limits [{}, {}] in {} frame{} (up to {})",
+                        j.source_name,
+                        crate::source::decimal(o.range.0, 6),
+                        crate::source::decimal(o.range.1, 6),
+                        o.count,
+                        if o.count == 1 { "" } else { "s" },
+                        crate::source::decimal(o.worst, 6),
+                    ),
+                    Label::new(o.first, "first frame outside"),
+                )
+                .with_help("the frames keep the recorded angles; widen the limits in the skeleton if they are too narrow"),
+            );
+        }
+        self.out
+    }
+}
