@@ -83,6 +83,10 @@ codes! {
     NonFiniteCoordinate = "E0304", "non-finite-coordinate", Error, "A coordinate that is not a finite number (NaN, infinite or not a number at all).";
     WrongCoordinateCount = "E0305", "wrong-coordinate-count", Error, "A coordinate line without exactly three values.";
     ZeroLengthSegment = "W0306", "zero-length-segment", Warning, "Two connected joints at the same point.";
+    OrientationAngleCount = "E0307", "orientation-angle-count", Error, "An `axis` clause of a coordinate line without exactly three angles before its rotation order.";
+    NonFiniteOrientationAngle = "E0308", "non-finite-orientation-angle", Error, "An angle of an `axis` clause that is not a finite number.";
+    BadRotationOrder = "E0309", "bad-rotation-order", Error, "An `axis` clause whose rotation order is missing or is not the letters x, y and z, each once.";
+    ExtraAfterRotationOrder = "E0310", "extra-after-rotation-order", Error, "Words after the rotation order of an `axis` clause.";
     UnclosedBlock = "E0401", "unclosed-block", Error, "A `repeat` or `together` block in a movement script that is never closed by `end`.";
     UnknownJoint = "E0402", "unknown-joint", Error, "A movement script names a joint the figure does not have.";
     UndeclaredAxis = "E0403", "undeclared-axis", Error, "A request turns a joint about an axis it does not declare (a rigid joint declares none).";

@@ -1,5 +1,7 @@
 //! The canonical layout of coordinate files: one `name: X Y Z;` a line, with the columns of
-//! consecutive lines aligned (names padded, numbers right-aligned).
+//! consecutive lines aligned (names padded, numbers right-aligned). A well-formed `axis`
+//! clause (`axis AX AY AZ ORDER`) is aligned too: its angles in columns of their own after
+//! the position's, the keyword and the order left-aligned; the order is kept as written.
 
 use crate::align::{self, Align, Row, Rows};
 use crate::numbers;
@@ -20,19 +22,31 @@ pub(crate) fn format(
         let row = (|| {
             let semi = e.semi?;
             let words = tree.entry_words(e);
-            let numeric = words.iter().all(|w| w.kind == WordKind::Number);
+            let alignable = match tree.orientation_words(e) {
+                None => words.iter().all(|w| w.kind == WordKind::Number),
+                // Only the shape a correct file has: three numbers, `axis`, three, a name.
+                Some(_) => {
+                    words.len() == 8
+                        && words.iter().enumerate().all(|(k, w)| match k {
+                            3 | 7 => w.kind == WordKind::Name,
+                            _ => w.kind == WordKind::Number,
+                        })
+                        && e.axis == Some(e.words.0 + 3)
+                }
+            };
             if !options.align
-                || !numeric
+                || !alignable
                 || index.width_inside(e.name.start as usize, semi.end as usize) > 0
             {
                 return None;
             }
             let from = rows.cells.len();
             rows.cells.extend(words.iter().map(|w| {
-                (
-                    numbers::canonical_cow(&text[w.span.range()]).len(),
-                    Align::Right,
-                )
+                let t = &text[w.span.range()];
+                match w.kind {
+                    WordKind::Number => (numbers::canonical_cow(t).len(), Align::Right),
+                    _ => (t.chars().count(), Align::Left),
+                }
             }));
             Some(Row {
                 start: e.name.start as usize,

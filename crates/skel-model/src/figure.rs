@@ -247,6 +247,12 @@ pub struct Figure {
     pub positions: Vec<[f64; 3]>,
     /// The coordinate line of each joint, once applied.
     pub coords_at: Vec<Option<Span>>,
+    /// Initial orientations of the joints' local axes, as unit quaternions `[x, y, z, w]`
+    /// taking local to global coordinates (a coordinate line's `axis` clause). **Empty when
+    /// every joint's axes are parallel to the global ones** (no clause, or only identities),
+    /// which is most figures, so they cost nothing; otherwise one per joint, the identity for
+    /// joints without a clause. Read it through [`Figure::orientation`].
+    pub orientations: Vec<[f64; 4]>,
     /// Declared joints the description never places, with their axes.
     pub unplaced: Vec<UnplacedJoint>,
 }
@@ -311,6 +317,21 @@ impl Figure {
         !self.is_empty() && self.coords_at.iter().all(Option::is_some)
     }
 
+    /// The initial orientation of a joint's local axes, `[x, y, z, w]`: the unit quaternion
+    /// taking its local axes to global ones (its columns as a matrix are the local x, y and z
+    /// axes), the identity unless its coordinate line has an `axis` clause.
+    pub fn orientation(&self, joint: JointId) -> [f64; 4] {
+        self.orientations
+            .get(joint as usize)
+            .copied()
+            .unwrap_or([0.0, 0.0, 0.0, 1.0])
+    }
+
+    /// Whether some joint's local axes are not parallel to the global ones initially.
+    pub fn has_orientations(&self) -> bool {
+        !self.orientations.is_empty()
+    }
+
     /// The length of the segment from the joint's parent to it, when both have positions.
     pub fn segment_length(&self, joint: JointId) -> Option<f64> {
         let parent = self.parent(joint)?;
@@ -341,6 +362,7 @@ impl Figure {
             placed_at: Vec::with_capacity(joints),
             positions: Vec::with_capacity(joints),
             coords_at: Vec::with_capacity(joints),
+            orientations: Vec::new(),
             unplaced: Vec::new(),
         }
     }

@@ -29,7 +29,8 @@ pub struct FrameData {
     /// Every joint's position, in the coordinate file's units.
     pub positions: Vec<[f64; 3]>,
     /// Every joint's local axes as a unit quaternion `[x, y, z, w]` taking local to global
-    /// coordinates (the identity in the initial pose).
+    /// coordinates (in the initial pose, the joint's initial orientation from its
+    /// coordinate line's `axis` clause: the identity without one).
     pub orientations: Vec<[f64; 4]>,
     /// Every joint's angles about its declared axes, in degrees (empty for a rigid joint).
     pub angles: Vec<Vec<f64>>,

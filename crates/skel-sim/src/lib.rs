@@ -27,7 +27,10 @@
 pub mod processor;
 pub mod rotation;
 
-pub use processor::{Limit, LimitKind, Outcome, Pose, Processor, Refusal, Request};
+pub use processor::{
+    AngleIssue, AngleIssueKind, FkReport, Limit, LimitKind, Outcome, Pose, Processor, Refusal,
+    Request,
+};
 pub mod motor;
 pub mod run;
 pub mod script;

@@ -3,9 +3,15 @@
 //!
 //! State, per joint, in flat arrays indexed by [`JointId`] (pre-order, so a subtree is a
 //! contiguous range): the current position, the current local axes (a unit quaternion
-//! taking local to global coordinates; initially the identity, parallel to the global axes)
-//! and the current angles about the declared axes. Nothing but `bend`, [`Processor::reset`]
-//! and [`Processor::restore`] writes them.
+//! taking local to global coordinates; initially the figure's initial orientation — the
+//! coordinate file's `axis` clause — or the identity, parallel to the global axes) and the
+//! current angles about the declared axes. Nothing but `bend`, [`Processor::set_angles`],
+//! [`Processor::reset`] and [`Processor::restore`] writes them.
+//!
+//! The other direction, forward kinematics, sets a whole pose from joint angles:
+//! [`Processor::pose_from_angles`] (into a caller's [`Pose`], reusing its memory) and
+//! [`Processor::set_angles`]. It agrees with bends: a pose reached by bends is the pose its
+//! angles give (`crates/skel-sim/tests/fk.rs` checks it on random bend sequences).
 //!
 //! A request turns the joint `J` by `θ` about one of its declared axes, about a centre:
 //! - a **bend** (no pivots): `J`'s subtree turns about `J`'s position;
@@ -120,8 +126,67 @@ pub enum Refusal {
     NoCoordinates,
 }
 
+/// What forward kinematics found wrong with the angles it was given. It never clamps or
+/// refuses (imported motion may go beyond a declared range): it reports, so that a caller
+/// can warn.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FkReport {
+    /// Every angle outside its axis's range, not finite, or about an undeclared slot, in
+    /// joint order.
+    pub issues: Vec<AngleIssue>,
+    /// How many joints had no angles given (the slice was shorter than the figure): they
+    /// were given zero angles.
+    pub missing_joints: usize,
+    /// How many entries past the figure's last joint were ignored.
+    pub extra_joints: usize,
+}
+
+impl FkReport {
+    /// No angle out of range, none ignored, one entry per joint.
+    pub fn is_clean(&self) -> bool {
+        self.issues.is_empty() && self.missing_joints == 0 && self.extra_joints == 0
+    }
+
+    fn clear(&mut self) {
+        self.issues.clear();
+        self.missing_joints = 0;
+        self.extra_joints = 0;
+    }
+}
+
+/// One angle that forward kinematics reports.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AngleIssue {
+    pub joint: JointId,
+    /// The slot in the joint's angles (declaration order).
+    pub slot: usize,
+    /// The angle given, in degrees.
+    pub degrees: f64,
+    pub kind: AngleIssueKind,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AngleIssueKind {
+    /// Beyond the bound of the declared axis's range, by `degrees - bound`; applied anyway.
+    OutOfRange { axis: Axis, bound: f64 },
+    /// A non-zero angle in a slot past the joint's declared axes: ignored (taken as 0).
+    Undeclared,
+    /// NaN or infinite: taken as 0.
+    NotFinite,
+}
+
+impl AngleIssue {
+    /// How far beyond its bound an out-of-range angle is, in degrees (0 for other issues).
+    pub fn excess(&self) -> f64 {
+        match self.kind {
+            AngleIssueKind::OutOfRange { bound, .. } => (self.degrees - bound).abs(),
+            _ => 0.0,
+        }
+    }
+}
+
 /// A pose: every joint's position, axes and angles.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Pose {
     pub positions: Vec<DVec3>,
     /// Local to global rotation of each joint's axes.
@@ -137,9 +202,17 @@ pub struct Processor {
     /// Whether a joint has no dependents (a heel, a toe tip): it carries no segment of its
     /// own, so it may roll freely when it is a pivot.
     leaf: Vec<bool>,
-    /// Each joint's offset from its parent in the parent's local axes: constant, since a
-    /// segment is rigid, except below the top node (which is not a bone).
+    /// Each joint's offset from its parent in the parent's initial local axes: constant,
+    /// since a segment is rigid, except below the top node (which is not a bone) after a
+    /// pivot.
     offsets: Vec<DVec3>,
+    /// Each joint's initial frame relative to its parent's initial frame, `O_p⁻¹ · O_j`
+    /// (the top node's: its initial frame), and its inverse: a joint's angles describe its
+    /// rotation relative to this.
+    rest: Vec<DQuat>,
+    rest_inverse: Vec<DQuat>,
+    /// Each joint's declared axes and ranges, flat for the forward-kinematics loop.
+    fk_axes: Vec<FkAxes>,
     initial: Pose,
     pose: Pose,
     /// Distances below this count as zero (a billionth of the figure's size).
@@ -163,15 +236,24 @@ impl Processor {
             return Err(Refusal::NoCoordinates);
         }
         let positions: Vec<DVec3> = figure.positions.iter().map(|&p| DVec3::from(p)).collect();
+        let frames: Vec<DQuat> = (0..n as JointId)
+            .map(|j| DQuat::from_array(figure.orientation(j)).normalize())
+            .collect();
         let mut leaf = vec![true; n];
         let mut offsets = vec![DVec3::ZERO; n];
+        let mut rest = frames.clone();
         for j in 0..n {
             let p = figure.parent[j];
             if p != NO_PARENT {
-                leaf[p as usize] = false;
-                offsets[j] = positions[j] - positions[p as usize];
+                let pu = p as usize;
+                leaf[pu] = false;
+                let to_parent = frames[pu].inverse();
+                offsets[j] = to_parent * (positions[j] - positions[pu]);
+                rest[j] = (to_parent * frames[j]).normalize();
             }
         }
+        let rest_inverse = rest.iter().map(|q| q.inverse()).collect();
+        let fk_axes = figure.axes.iter().map(FkAxes::of).collect();
         let (lo, hi) = positions.iter().fold(
             (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
             |(lo, hi), &p| (lo.min(p), hi.max(p)),
@@ -179,13 +261,16 @@ impl Processor {
         let size = (hi - lo).length().max(1e-3);
         let initial = Pose {
             positions,
-            frames: vec![DQuat::IDENTITY; n],
+            frames,
             angles: vec![[0.0; 3]; n],
         };
         Ok(Processor {
             figure,
             leaf,
             offsets,
+            rest,
+            rest_inverse,
+            fk_axes,
             pose: initial.clone(),
             initial,
             tolerance: size * 1e-9,
@@ -236,6 +321,153 @@ impl Processor {
     pub fn restore(&mut self, pose: &Pose) {
         debug_assert_eq!(pose.positions.len(), self.figure.len());
         self.pose.clone_from(pose);
+    }
+
+    /// A joint's rotation in `pose` relative to its initial frame carried by its parent:
+    /// `R = R_a1(θ1) · R_a2(θ2) · R_a3(θ3)` for its angles, whatever its initial
+    /// orientation (`(O_p⁻¹ O_j)⁻¹ · F_p⁻¹ · F_j` for frames `F` and initial frames `O`).
+    /// [`rotation::decompose`] of it gives the joint's angles.
+    pub fn relative_rotation(&self, pose: &Pose, joint: JointId) -> DQuat {
+        let j = joint as usize;
+        let p = self.figure.parent[j];
+        let parent = if p == NO_PARENT {
+            DQuat::IDENTITY
+        } else {
+            pose.frames[p as usize]
+        };
+        self.rest_inverse[j] * parent.inverse() * pose.frames[j]
+    }
+
+    /// Forward kinematics: the pose that `angles` (per joint in pre-order, about its declared
+    /// axes in declaration order, in degrees, as [`Pose::angles`]) give, with the top node
+    /// at `body_position`, written into `out` (whose buffers are reused: no allocation once
+    /// they have the figure's size).
+    ///
+    /// The semantics are the bends': a joint's rotation relative to its initial frame
+    /// (carried by its parent) is `R_a1(θ1) · R_a2(θ2) · R_a3(θ3)` in its initial local
+    /// axes; it turns the joint's whole subtree about the joint's position; the top node's
+    /// angles turn the whole figure about it, and `body_position` translates everything.
+    /// Joints keep their initial offsets from their parents (so a pose a pivot of `body`
+    /// reached, which moves the top node's dependents apart, is not one this reproduces).
+    ///
+    /// Angles beyond a declared range are applied, not clamped, and reported; non-finite
+    /// angles and non-zero angles past a joint's declared axes are taken as 0 and reported.
+    /// One pass in pre-order, parent before child.
+    pub fn pose_from_angles(
+        &self,
+        body_position: DVec3,
+        angles: &[[f64; 3]],
+        out: &mut Pose,
+    ) -> FkReport {
+        let mut report = FkReport::default();
+        self.pose_from_angles_into(body_position, angles, out, &mut report);
+        report
+    }
+
+    /// [`Processor::pose_from_angles`] with the report written into `report` (cleared
+    /// first), so that a caller playing thousands of frames allocates nothing per frame even
+    /// when angles go out of range.
+    pub fn pose_from_angles_into(
+        &self,
+        body_position: DVec3,
+        angles: &[[f64; 3]],
+        out: &mut Pose,
+        report: &mut FkReport,
+    ) {
+        report.clear();
+        let n = self.figure.len();
+        report.missing_joints = n.saturating_sub(angles.len());
+        report.extra_joints = angles.len().saturating_sub(n);
+        out.positions.resize(n, DVec3::ZERO);
+        out.frames.resize(n, DQuat::IDENTITY);
+        out.angles.resize(n, [0.0; 3]);
+        let parent = &self.figure.parent[..n];
+        let offsets = &self.offsets[..n];
+        let rest = &self.rest[..n];
+        let fk_axes = &self.fk_axes[..n];
+        let initial = &self.initial;
+        for j in 0..n {
+            let given = angles.get(j).copied().unwrap_or([0.0; 3]);
+            let axes = &fk_axes[j];
+            let mut used = [0.0; 3];
+            let mut local = DQuat::IDENTITY;
+            for (slot, &value) in given.iter().enumerate() {
+                if slot >= axes.len as usize {
+                    if value != 0.0 {
+                        self.report_angle(report, j, slot, value);
+                    }
+                    continue;
+                }
+                if !value.is_finite() {
+                    self.report_angle(report, j, slot, value);
+                    continue;
+                }
+                if value < axes.min[slot] || value > axes.max[slot] {
+                    self.report_angle(report, j, slot, value);
+                }
+                used[slot] = value;
+                if value != 0.0 {
+                    local *= about_index(axes.axis[slot], value);
+                }
+            }
+            out.angles[j] = used;
+            let p = parent[j];
+            // A joint that does not turn, on a parent exactly where it starts, is exactly
+            // where it starts: copied, so that zero angles give the initial pose to the bit
+            // (`P_p + (P_j - P_p)` need not round to `P_j`).
+            let unmoved = used == [0.0; 3]
+                && if p == NO_PARENT {
+                    body_position == initial.positions[j]
+                } else {
+                    let pu = p as usize;
+                    out.positions[pu] == initial.positions[pu]
+                        && out.frames[pu] == initial.frames[pu]
+                };
+            if unmoved {
+                out.positions[j] = initial.positions[j];
+                out.frames[j] = initial.frames[j];
+            } else if p == NO_PARENT {
+                out.positions[j] = body_position;
+                out.frames[j] = rest[j] * local;
+            } else {
+                let pu = p as usize;
+                let parent_frame = out.frames[pu];
+                out.positions[j] = out.positions[pu] + parent_frame * offsets[j];
+                out.frames[j] = parent_frame * rest[j] * local;
+            }
+        }
+    }
+
+    /// Sets the whole pose from joint angles: [`Processor::pose_from_angles`] into the
+    /// processor's pose, from which bends then continue.
+    pub fn set_angles(&mut self, body_position: DVec3, angles: &[[f64; 3]]) -> FkReport {
+        let mut pose = std::mem::take(&mut self.pose);
+        let report = self.pose_from_angles(body_position, angles, &mut pose);
+        self.pose = pose;
+        self.since_repair = 0;
+        report
+    }
+
+    #[cold]
+    fn report_angle(&self, report: &mut FkReport, j: usize, slot: usize, degrees: f64) {
+        let decl = self.figure.axes[j].iter().nth(slot);
+        let kind = match decl {
+            None => AngleIssueKind::Undeclared,
+            Some(_) if !degrees.is_finite() => AngleIssueKind::NotFinite,
+            Some(decl) => match decl.range {
+                AngleRange::Limited { min, max } => AngleIssueKind::OutOfRange {
+                    axis: decl.axis,
+                    bound: if degrees > max { max } else { min },
+                },
+                AngleRange::Free => return,
+            },
+        };
+        report.issues.push(AngleIssue {
+            joint: j as JointId,
+            slot,
+            degrees,
+            kind,
+        });
     }
 
     /// The global direction of `axis` of `joint`: its current local axis, carried like a
@@ -434,7 +666,7 @@ impl Processor {
         let pu = p as usize;
         let parent = self.figure.parent[pu] as usize;
         let turned = DQuat::from_axis_angle(u, s.to_radians()) * self.pose.frames[parent];
-        let relative = turned.inverse() * self.pose.frames[pu];
+        let relative = self.rest_inverse[pu] * turned.inverse() * self.pose.frames[pu];
         rotation::decompose(relative, &self.figure.axes[pu], self.pose.angles[pu])
     }
 
@@ -464,8 +696,7 @@ impl Processor {
         for i in 0..self.pivots.len() {
             let p = self.pivots[i];
             let pu = p as usize;
-            let parent = self.figure.parent[pu] as usize;
-            let relative = self.pose.frames[parent].inverse() * self.pose.frames[pu];
+            let relative = self.relative_rotation(&self.pose, p);
             let d = rotation::decompose(relative, &self.figure.axes[pu], self.pose.angles[pu]);
             self.pose.angles[pu] = d.angles;
         }
@@ -495,6 +726,47 @@ impl Processor {
             self.pose.positions[j] =
                 self.pose.positions[pu] + self.pose.frames[pu] * self.offsets[j];
         }
+    }
+}
+
+/// A joint's declared axes for forward kinematics: indices 0, 1, 2 for x, y, z, and each
+/// range's bounds (infinite for a free axis).
+#[derive(Clone, Copy, Debug)]
+struct FkAxes {
+    axis: [u8; 3],
+    len: u8,
+    min: [f64; 3],
+    max: [f64; 3],
+}
+
+impl FkAxes {
+    fn of(set: &AxisSet) -> FkAxes {
+        let mut axes = FkAxes {
+            axis: [0; 3],
+            len: set.len() as u8,
+            min: [f64::NEG_INFINITY; 3],
+            max: [f64::INFINITY; 3],
+        };
+        for (slot, decl) in set.iter().enumerate() {
+            axes.axis[slot] = decl.axis.index() as u8;
+            if let AngleRange::Limited { min, max } = decl.range {
+                axes.min[slot] = min;
+                axes.max[slot] = max;
+            }
+        }
+        axes
+    }
+}
+
+/// The rotation by `degrees` about the coordinate axis of index `axis` (0, 1, 2 for x, y,
+/// z): [`rotation::about`] without the general axis-angle construction.
+#[inline(always)]
+fn about_index(axis: u8, degrees: f64) -> DQuat {
+    let (s, c) = (degrees.to_radians() * 0.5).sin_cos();
+    match axis {
+        0 => DQuat::from_xyzw(s, 0.0, 0.0, c),
+        1 => DQuat::from_xyzw(0.0, s, 0.0, c),
+        _ => DQuat::from_xyzw(0.0, 0.0, s, c),
     }
 }
 

@@ -2,8 +2,12 @@
 //! relative rotation into angles about the declared axes, in declaration order.
 //!
 //! A joint's angles `(θ1, θ2, θ3)` about its declared axes `(a1, a2, a3)` describe its
-//! rotation relative to its parent's axes as the *intrinsic* sequence
+//! rotation relative to its initial frame as its parent carries it (the parent's frame times
+//! the joint's initial orientation relative to the parent's, `O_p⁻¹ · O_j`: the identity
+//! for joints without an `axis` clause) as the *intrinsic* sequence
 //! `R = R_a1(θ1) · R_a2(θ2) · R_a3(θ3)`: a gimbal whose first ring is mounted on the parent.
+//! The functions here work on that relative rotation, in the joint's initial local axes;
+//! `Processor::relative_rotation` computes it from a pose.
 //! A joint that declares fewer than three axes is decomposed with the missing axes appended
 //! (in x, y, z order); their angles are the rotation it made about axes it does not declare.
 
@@ -95,7 +99,8 @@ pub struct Decomposed {
     pub undeclared: f64,
 }
 
-/// Decomposes a joint's rotation relative to its parent about its declared axes, picking of
+/// Decomposes a joint's rotation relative to its initial frame (see the module
+/// documentation) about its declared axes, picking of
 /// the two solutions (and of the turns by 360°) the one nearest `previous`, its angles
 /// before the move, so that angles change continuously.
 pub fn decompose(rotation: DQuat, axes: &AxisSet, previous: [f64; 3]) -> Decomposed {

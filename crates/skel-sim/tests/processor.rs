@@ -229,3 +229,86 @@ fn reset_and_restore_put_poses_back() {
     sim.restore(&bent);
     assert_eq!(sim.pose(), &bent);
 }
+
+/// A leg whose knee's local axes are turned a quarter turn about global y (`axis 0 90 0`):
+/// its local x is global −z, its local z global x.
+fn oriented_leg() -> skel_sim::Processor {
+    let figure = figure(
+        "hip: x -120 30 y -45 45 z -30 45;\nknee: x 0 150;\nbegin body (hip knee ankle) end",
+        "body: 0 1 0;\nhip: 0 1 0 axis 0 0 20 XYZ;\nknee: 0 0.5 0 axis 0 90 0 XYZ;\nankle: 0 0 0.1;",
+    );
+    skel_sim::Processor::new(figure).expect("coordinates")
+}
+
+#[test]
+fn an_oriented_joint_starts_with_its_axes_turned_and_its_angles_zero() {
+    let sim = oriented_leg();
+    let knee = id(&sim, "knee");
+    let [x, y, z] = sim.axes(knee);
+    assert!(close(x, DVec3::new(0.0, 0.0, -1.0)), "{x}");
+    assert!(close(y, DVec3::Y) && close(z, DVec3::X), "{y} {z}");
+    assert_eq!(sim.angles(knee), &[0.0]);
+    let [hx, _, _] = sim.axes(id(&sim, "hip"));
+    let (s, c) = 20f64.to_radians().sin_cos();
+    assert!(close(hx, DVec3::new(c, s, 0.0)), "{hx}");
+}
+
+#[test]
+fn a_bend_of_an_oriented_joint_turns_about_its_local_axis() {
+    let mut sim = oriented_leg();
+    let (knee, ankle) = (id(&sim, "knee"), id(&sim, "ankle"));
+    let shank = sim.position(ankle) - sim.position(knee);
+    let outcome = sim.bend(&Request::bend(knee, Axis::X, 40.0)).unwrap();
+    assert_eq!(outcome.applied, 40.0);
+    // About the knee's local x, global −z: not about global x.
+    let expected = glam::DQuat::from_axis_angle(DVec3::NEG_Z, 40f64.to_radians()) * shank;
+    assert!(close(sim.position(ankle) - sim.position(knee), expected));
+    assert_eq!(sim.angles(knee), &[40.0]);
+    // The range is the local angle's: 150 at most, whatever the orientation.
+    let outcome = sim.bend(&Request::bend(knee, Axis::X, 200.0)).unwrap();
+    assert_eq!(outcome.applied, 110.0);
+    // And the hip's y (its local y, turned 20° about z) carries the knee's axes with it.
+    let hip = id(&sim, "hip");
+    sim.bend(&Request::bend(hip, Axis::Z, 10.0)).unwrap();
+    let [hx, _, _] = sim.axes(hip);
+    let (s, c) = 30f64.to_radians().sin_cos();
+    assert!(close(hx, DVec3::new(c, s, 0.0)), "{hx}");
+    assert_eq!(sim.angles(hip), &[0.0, 0.0, 10.0]);
+}
+
+#[test]
+fn a_pivots_angles_are_measured_from_its_initial_frame() {
+    // Every joint of the human turned, as an imported skeleton's are.
+    let mut coords = String::new();
+    for (i, line) in HUMAN_COORDS.lines().enumerate() {
+        match line.trim_end().strip_suffix(';') {
+            Some(entry) if entry.contains(':') => coords.push_str(&format!(
+                "{entry} axis {} {} {} ZXY;\n",
+                (i * 37 % 180) as f64 - 90.0,
+                (i * 53 % 120) as f64 - 60.0,
+                (i * 29 % 360) as f64 - 180.0
+            )),
+            _ => {
+                coords.push_str(line);
+                coords.push('\n');
+            }
+        }
+    }
+    let mut sim = skel_sim::Processor::new(figure(HUMAN_SKEL, &coords)).unwrap();
+    let (body, hip) = (id(&sim, "body"), id(&sim, "l_hip"));
+    let outcome = sim
+        .bend(&Request::pivot(body, &[hip], Axis::Y, 10.0))
+        .unwrap();
+    assert!(outcome.applied != 0.0);
+    // The hip stayed still while its parent turned: its angles changed, and they describe
+    // its rotation relative to its initial frame.
+    let angles = sim.pose().angles[hip as usize];
+    assert!(angles.iter().any(|a| a.abs() > 1e-3), "{angles:?}");
+    let order = skel_sim::rotation::full_order(&sim.figure().axes[hip as usize]);
+    let composed = skel_sim::rotation::compose(order, angles);
+    let relative = sim.relative_rotation(sim.pose(), hip);
+    assert!(
+        composed.dot(relative).abs() > 1.0 - 1e-12,
+        "{composed} {relative}"
+    );
+}

@@ -505,7 +505,15 @@ pub struct CoordsBuilder<'a> {
     pub(crate) tree: CoordsTree,
     /// End of the `:` of the most recent label: where an entry without values ends.
     label_end: usize,
+    /// The index of the current entry's keyword `axis` in the words, once seen.
+    axis: Option<u32>,
 }
+
+/// The keyword that starts a joint's initial orientation in a coordinate file. Lower case
+/// only, like `begin` and `end`. It is not a token of its own: the lexer is shared with
+/// skeleton files, where `axis` is an ordinary name, so the builder recognises it among a
+/// coordinate line's words.
+pub const AXIS_KEYWORD: &str = "axis";
 
 impl<'a> CoordsBuilder<'a> {
     pub(crate) fn new(
@@ -526,16 +534,23 @@ impl<'a> CoordsBuilder<'a> {
                 ..CoordsTree::default()
             },
             label_end: 0,
+            axis: None,
         }
     }
 
     pub fn head(&mut self, l: usize, name_end: u32, r: usize) -> Open {
         self.label_end = r;
+        self.axis = None;
         (l, name_end as usize, self.tree.words.len() as u32)
     }
 
     pub fn word(&mut self, kind: WordKind, l: usize, r: usize) {
         let span = self.sink.span(l, r);
+        // Only the first `axis` starts the clause; a second is a word after the order.
+        if kind == WordKind::Name && self.axis.is_none() && &self.sink.text[l..r] == AXIS_KEYWORD
+        {
+            self.axis = Some(self.tree.words.len() as u32);
+        }
         self.tree.words.push(Word { span, kind });
     }
 
@@ -553,6 +568,7 @@ impl<'a> CoordsBuilder<'a> {
             name: self.sink.span(l, name_end),
             span: self.sink.span(l, end),
             words: (words_start, words_end),
+            axis: self.axis.take(),
             semi: semi.map(|(l, r)| self.sink.span(l, r)),
         });
         self.tree.entries.len() - 1

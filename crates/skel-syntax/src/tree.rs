@@ -132,16 +132,35 @@ pub struct CoordsTree {
 }
 
 impl CoordsTree {
+    /// Every word of an entry after its `:`: the position's, and the `axis` clause's
+    /// (keyword included) when there is one.
     pub fn entry_words(&self, entry: &CoordEntry) -> &[Word] {
         &self.words[entry.words.0 as usize..entry.words.1 as usize]
     }
+
+    /// The words of an entry's position: those before `axis`, or all of them.
+    pub fn position_words(&self, entry: &CoordEntry) -> &[Word] {
+        let end = entry.axis.unwrap_or(entry.words.1);
+        &self.words[entry.words.0 as usize..end as usize]
+    }
+
+    /// An entry's `axis` clause: the keyword and the words after it (`AX AY AZ ORDER` when
+    /// well-formed), or `None` for an entry without one.
+    pub fn orientation_words(&self, entry: &CoordEntry) -> Option<(&Word, &[Word])> {
+        let at = entry.axis? as usize;
+        Some((&self.words[at], &self.words[at + 1..entry.words.1 as usize]))
+    }
 }
 
-/// `NAME : X Y Z ;`.
+/// `NAME : X Y Z [axis AX AY AZ ORDER] ;`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct CoordEntry {
     pub name: Span,
     pub span: Span,
+    /// `start..end` in [`CoordsTree::words`]: every word after the `:`.
     pub words: (u32, u32),
+    /// The index in [`CoordsTree::words`] of the first word `axis` of the entry, which starts
+    /// the optional initial orientation of the joint's local axes; `None` without one.
+    pub axis: Option<u32>,
     pub semi: Option<Span>,
 }

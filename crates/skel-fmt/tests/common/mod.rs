@@ -15,6 +15,8 @@ pub struct Meaning {
     /// Initial positions; `None` for a coordinate not given (NaN). Negative zero is zero,
     /// as the formatter writes it.
     pub positions: Vec<[Option<f64>; 3]>,
+    /// Initial orientations (`axis` clauses), empty when there are none.
+    pub orientations: Vec<[f64; 4]>,
     pub codes: Vec<&'static str>,
 }
 
@@ -50,6 +52,7 @@ pub fn meaning(checked: &skel_model::Checked) -> Meaning {
             .iter()
             .map(|p| p.map(|v| (!v.is_nan()).then_some(v + 0.0)))
             .collect(),
+        orientations: f.orientations.clone(),
         codes: checked
             .diagnostics
             .iter()
