@@ -59,6 +59,14 @@ pub struct Gait {
     /// Steps per minute (0: from the stride, by Boulic et al.'s law).
     pub cadence: f64,
     pub fps: f64,
+    /// Frames to fit the walk into (`over`; None: as many as `fps` makes).
+    pub frames: Option<u32>,
+    /// Degrees the walk turns each step, + to the left (a counter-clockwise arc seen from
+    /// above); 0: straight ahead.
+    pub turn: f64,
+    /// A point on the ground to walk to along a circular arc, (left, ahead) of the start in
+    /// figure units; it sets the steps, the stride (to fit) and the turn.
+    pub target: Option<(f64, f64)>,
 }
 
 /// Foot pitch (degrees, + turns the toes down) at the events of stance, and the phases of
@@ -75,6 +83,11 @@ const ELBOW_FLEXION: f64 = 12.0;
 /// How far inside its range (degrees) a planned ankle angle keeps: the processor's angles
 /// differ from the plan's by the pelvis's motion and rounding.
 const RANGE_MARGIN: f64 = 0.5;
+/// The sharpest turn a step (degrees): a gentle curve, with the trunk and the stance foot
+/// at most this far apart about the hip's y.
+const MAX_TURN: f64 = 10.0;
+/// How far off straight ahead a target may be (degrees): the arc to it turns twice this.
+const MAX_TARGET_ANGLE: f64 = 60.0;
 
 /// A leg's measured geometry.
 #[derive(Clone, Debug)]
@@ -182,6 +195,17 @@ fn yz(v: DVec3) -> (f64, f64) {
     (v.y, v.z)
 }
 
+/// `v` in the sagittal plane of a leg heading `heading` degrees: (up, ahead).
+fn sagittal(heading: f64, v: DVec3) -> (f64, f64) {
+    yz(DQuat::from_rotation_y(-heading.to_radians()) * v)
+}
+
+/// The heading (degrees about y from +z) of a frame's z axis, seen from above.
+fn heading_of(q: DQuat) -> f64 {
+    let z = q * DVec3::Z;
+    z.x.atan2(z.z).to_degrees()
+}
+
 fn rot3(deg: f64, v: DVec3) -> DVec3 {
     DQuat::from_rotation_x(deg.to_radians()) * v
 }
@@ -207,6 +231,56 @@ struct Swing {
     land: f64,
     from: f64,
     to: f64,
+    /// The steps (indices into the plan's step transforms) the foot lifts from and lands as.
+    from_step: usize,
+    step: usize,
+}
+
+/// A leg's stance: its heel strike's time, how far ahead it stands, whether it ends in a
+/// lift, whether it landed flat (the initial stance, or the closing step), and the step it
+/// landed as (0: the initial stance).
+#[derive(Clone, Copy, Debug)]
+struct Stance {
+    strike: f64,
+    at: f64,
+    lifts: bool,
+    flat: bool,
+    step: usize,
+}
+
+/// A rigid motion of the ground plane: a turn about y by `yaw` degrees, then a shift.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Rigid {
+    yaw: f64,
+    shift: DVec3,
+}
+
+impl Rigid {
+    const IDENTITY: Rigid = Rigid {
+        yaw: 0.0,
+        shift: DVec3::ZERO,
+    };
+
+    /// A turn by `yaw` degrees about the vertical through `centre`.
+    fn turn_about(yaw: f64, centre: DVec3) -> Rigid {
+        let c = DVec3::new(centre.x, 0.0, centre.z);
+        Rigid {
+            yaw,
+            shift: c - DQuat::from_rotation_y(yaw.to_radians()) * c,
+        }
+    }
+
+    fn apply(&self, p: DVec3) -> DVec3 {
+        DQuat::from_rotation_y(self.yaw.to_radians()) * p + self.shift
+    }
+
+    /// `self` after `then`... that is, `self ∘ inner`: `inner` first.
+    fn after(&self, inner: &Rigid) -> Rigid {
+        Rigid {
+            yaw: self.yaw + inner.yaw,
+            shift: DQuat::from_rotation_y(self.yaw.to_radians()) * inner.shift + self.shift,
+        }
+    }
 }
 
 /// Where a foot is meant to be: the ankle, the foot's pitch, the toes' pitch, and the joint
@@ -217,6 +291,9 @@ struct FootPlan {
     foot: f64,
     toes: f64,
     support: Option<Support>,
+    /// The direction the foot points, degrees about y from +z (+ to the left): the leg's
+    /// sagittal plane.
+    heading: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -253,6 +330,13 @@ pub struct Plan {
     pub relative_velocity: f64,
     /// The highest hip's height above the ground at rest.
     pub leg_length: f64,
+    /// Degrees turned each step.
+    pub turn: f64,
+    /// The path's curvature, radians per unit of length (0: straight ahead).
+    curvature: f64,
+    /// Where each step's foot is set: the straight walk's place carried by this motion
+    /// (index 0: the initial stance). See [`Plan::turn_steps`].
+    transforms: Vec<Rigid>,
 }
 
 impl Plan {
@@ -327,7 +411,7 @@ impl Plan {
                     continue;
                 }
                 let g = &self.geometry[l];
-                let d = yz(plan.ankle - self.hip_target(l, t, height));
+                let d = sagittal(plan.heading, plan.ankle - self.hip_target(l, t, height));
                 let (thigh, knee) = g.solve(d, knees[l], true);
                 knees[l] = knee;
                 let reached = add(rot(thigh, g.thigh), rot(thigh + knee, g.shank));
@@ -358,6 +442,81 @@ impl Plan {
     }
 
     fn build(figure: &Figure, gait: Gait) -> Result<Plan, String> {
+        match gait.target {
+            Some((x, z)) => Plan::build_to(figure, gait, x, z),
+            None => Plan::build_turning(figure, gait),
+        }
+    }
+
+    /// A walk to the point (`x` to the left, `z` ahead of the start), in whole steps of
+    /// about the gait's stride: first along the circular arc through it (its chord at
+    /// `half` from straight ahead turns 2 × `half`), then with the turn and the stride
+    /// corrected until the planned walk ends there.
+    fn build_to(figure: &Figure, gait: Gait, x: f64, z: f64) -> Result<Plan, String> {
+        let straight = Plan::build_turning(
+            figure,
+            Gait {
+                target: None,
+                turn: 0.0,
+                ..gait.clone()
+            },
+        )?;
+        let chord = x.hypot(z);
+        if chord < 1e-3 * straight.leg_length {
+            return Err("the target is where the walk starts".into());
+        }
+        let half = x.atan2(z);
+        if half.abs() > MAX_TARGET_ANGLE.to_radians() {
+            return Err(format!(
+                "the target is {}° off straight ahead; a walk reaches points within {MAX_TARGET_ANGLE}° of it",
+                crate::run::round(half.to_degrees())
+            ));
+        }
+        let arc = if half.abs() < 1e-9 {
+            chord
+        } else {
+            chord * half / half.sin()
+        };
+        let steps = (arc / straight.stride).round().max(1.0);
+        let (mut stride, mut turn) = (arc / steps, (2.0 * half).to_degrees() / steps);
+        let mut plan = straight;
+        for _ in 0..8 {
+            let g = Gait {
+                target: None,
+                distance: 0.0,
+                steps: steps as u32,
+                stride,
+                turn,
+                ..gait.clone()
+            };
+            plan = Plan::build_turning(figure, g)?;
+            let end = plan.end() - plan.reference;
+            let (reached, length) = (end.x.atan2(end.z), end.x.hypot(end.z));
+            if length < 1e-9 {
+                break;
+            }
+            let miss = (end.x - x).hypot(end.z - z);
+            if miss < 1e-6 * chord {
+                break;
+            }
+            turn += 2.0 * (half - reached).to_degrees() / steps;
+            stride *= chord / length;
+        }
+        plan.gait.target = gait.target;
+        Ok(plan)
+    }
+
+    /// Where the reference point is, on the ground, when the walk ends.
+    pub fn end(&self) -> DVec3 {
+        let r = self.reference;
+        let t = self.duration;
+        let p = self
+            .trunk(t)
+            .apply(DVec3::new(r.x, 0.0, r.z + self.forward(t)));
+        DVec3::new(p.x, r.y, p.z)
+    }
+
+    fn build_turning(figure: &Figure, gait: Gait) -> Result<Plan, String> {
         let pos = |j: JointId| DVec3::from(figure.positions[j as usize]);
         if gait.legs.is_empty() {
             return Err("a walk needs legs".into());
@@ -414,6 +573,13 @@ impl Plan {
         } else {
             0.76 * leg_length
         };
+        let turn = gait.turn;
+        if turn.abs() > MAX_TURN {
+            return Err(format!(
+                "the walk would turn {}° a step; at most {MAX_TURN}°",
+                crate::run::round(turn)
+            ));
+        }
         // Boulic et al. 1990: relative length of the cycle (two steps) RL = 1.346 √RV.
         let rl = 2.0 * stride / leg_length;
         let rv = (rl / 1.346).powi(2);
@@ -436,6 +602,7 @@ impl Plan {
         let mut swings = vec![Vec::new(); gait.legs.len()];
         let mut strikes = Vec::new();
         let mut last = [0.0f64; 2];
+        let mut last_step = [0usize; 2];
         for j in 1..=steps + 1 {
             let group = (j % 2) as usize;
             let land = swing + f64::from(j - 1) * cycle / 2.0;
@@ -448,10 +615,13 @@ impl Plan {
                         land,
                         from: last[group],
                         to,
+                        from_step: last_step[group],
+                        step: j as usize,
                     });
                 }
             }
             last[group] = to;
+            last_step[group] = j as usize;
             strikes.push(land);
         }
         let first_strike = gait
@@ -494,7 +664,11 @@ impl Plan {
             strikes,
             relative_velocity: rv,
             leg_length,
+            turn,
+            curvature: turn.to_radians() / stride,
+            transforms: vec![Rigid::IDENTITY; steps as usize + 2],
         };
+        plan.turn_steps();
         // The height the walk oscillates about: as high as every foot can reach through a
         // whole cycle of steady walking.
         let (from, to) = if plan.strikes.len() > 4 {
@@ -513,7 +687,18 @@ impl Plan {
     }
 
     pub fn frames(&self) -> u32 {
-        (self.duration * self.gait.fps).ceil().max(1.0) as u32
+        self.gait
+            .frames
+            .unwrap_or_else(|| (self.duration * self.gait.fps).ceil().max(1.0) as u32)
+    }
+
+    /// When step `j` (1-based) starts carrying the body: at the frame after the one its
+    /// foot lands in (that frame sets the foot down by local bends, the last carrying leg
+    /// still carries).
+    fn switch(&self, j: usize) -> f64 {
+        let dt = self.duration / f64::from(self.frames());
+        let landing = (self.strikes[j - 1] / dt - 1e-9).ceil().max(1.0);
+        (landing + 1.0) * dt
     }
 
     /// The vertical oscillation's shape: 1 at mid single support, −1 at heel strike.
@@ -575,9 +760,71 @@ impl Plan {
 
     /// Where the reference point is meant to be, before the height is known.
     fn hip_target(&self, leg: usize, t: f64, height: f64) -> DVec3 {
+        self.trunk(t).apply(self.straight_hip(leg, t, height))
+    }
+
+    /// A hip's place at `t` in the straight walk.
+    fn straight_hip(&self, leg: usize, t: f64, height: f64) -> DVec3 {
         let r = self.reference;
         let centre = DVec3::new(r.x, height, r.z + self.forward(t));
         centre + self.pelvis_rotation(t) * (self.geometry[leg].hip0 - r)
+    }
+
+    /// The trunk's heading at `t`, degrees: the turn of every step, spread over the body's
+    /// forward motion.
+    fn heading(&self, t: f64) -> f64 {
+        self.turn * self.forward(t) / self.stride
+    }
+
+    /// The step whose foot carries the body at `t`: the last one landed (the closing step
+    /// sets its foot down beside the last, which still carries).
+    fn carrying_step(&self, t: f64) -> usize {
+        (1..=self.steps as usize)
+            .take_while(|&j| self.switch(j) <= t + 1e-12)
+            .count()
+    }
+
+    /// The leg that carries the body for step `j`: the first of its group.
+    fn carrying_leg(&self, j: usize) -> usize {
+        let group = j % 2;
+        self.gait
+            .legs
+            .iter()
+            .position(|l| l.group == group)
+            .unwrap_or(0)
+    }
+
+    /// The motion that carries the straight walk's trunk to the turning walk's at `t`: the
+    /// carrying step's, turned about the carrying hip to the trunk's heading.
+    fn trunk(&self, t: f64) -> Rigid {
+        let j = self.carrying_step(t);
+        let place = self.transforms[j];
+        if self.turn == 0.0 {
+            return place;
+        }
+        let hip = place.apply(self.straight_hip(self.carrying_leg(j), t, 0.0));
+        Rigid::turn_about(self.heading(t) - place.yaw, hip).after(&place)
+    }
+
+    /// Each step's placing motion, in turn. While a foot carries, its hip moves along the
+    /// foot's line (the primary leg's pivots are in its plane) and the trunk turns about
+    /// that hip; the next foot is set where the straight walk would set it relative to its
+    /// own hip at the moment it lands, turned about that hip to the step's heading. So the
+    /// trunk's motion is continuous from step to step, and every foot is as far from its
+    /// hip as in the straight walk (within reach); the path is close to a circular arc.
+    fn turn_steps(&mut self) {
+        for j in 1..self.transforms.len() {
+            let heading = self.turn * (j.min(self.steps as usize)) as f64;
+            let t = self.switch(j.min(self.steps as usize)) - 1e-6;
+            let t = if j > self.steps as usize {
+                self.strikes[j - 1]
+            } else {
+                t
+            };
+            let trunk = self.trunk(t);
+            let hip = trunk.apply(self.straight_hip(self.carrying_leg(j), t, 0.0));
+            self.transforms[j] = Rigid::turn_about(heading - trunk.yaw, hip).after(&trunk);
+        }
     }
 
     /// The highest the reference point may be at `t`: every foot within reach.
@@ -588,7 +835,7 @@ impl Plan {
             let foot = self.foot(leg, t);
             let hip = self.hip_target(leg, t, 0.0);
             let reach = g.reach() * (1.0 - 2e-4);
-            let dz = hip.z - foot.ankle.z;
+            let dz = sagittal(foot.heading, hip - foot.ankle).1;
             let up = (reach * reach - dz * dz).max(0.0).sqrt();
             cap = cap.min(foot.ankle.y + up - hip.y);
         }
@@ -604,28 +851,57 @@ impl Plan {
 
     /// The leg's stance at `t`, if it is in one: (time of heel strike, displacement, whether
     /// it ends in a lift, whether it is the first).
-    fn stance(&self, leg: usize, t: f64) -> Result<(f64, f64, bool, bool), Swing> {
+    fn stance(&self, leg: usize, t: f64) -> Result<Stance, Swing> {
         let swings = &self.swings[leg];
-        let mut strike = self.first_strike[leg];
-        let mut at = 0.0;
-        // A flat landing: the initial stance, or after the closing step.
-        let mut flat = true;
+        let mut stance = Stance {
+            strike: self.first_strike[leg],
+            at: 0.0,
+            lifts: true,
+            flat: true,
+            step: 0,
+        };
         for s in swings {
             if t < s.lift {
-                return Ok((strike, at, true, flat));
+                return Ok(stance);
             }
             if t < s.land {
                 return Err(*s);
             }
-            strike = s.land;
-            at = s.to;
-            flat = s.closing;
+            stance.strike = s.land;
+            stance.at = s.to;
+            stance.flat = s.closing;
+            stance.step = s.step;
         }
-        Ok((strike, at, false, flat))
+        stance.lifts = false;
+        Ok(stance)
     }
 
     /// A foot's pose in stance, `psi` cycles after its heel strike.
-    fn stance_foot(&self, leg: usize, psi: f64, at: f64, lifts: bool, first: bool) -> FootPlan {
+    #[allow(clippy::too_many_arguments)]
+    fn stance_foot(
+        &self,
+        leg: usize,
+        psi: f64,
+        at: f64,
+        step: usize,
+        lifts: bool,
+        first: bool,
+    ) -> FootPlan {
+        let mut plan = self.straight_stance_foot(leg, psi, at, lifts, first);
+        let place = self.transforms[step];
+        plan.ankle = place.apply(plan.ankle);
+        plan.heading = place.yaw;
+        plan
+    }
+
+    fn straight_stance_foot(
+        &self,
+        leg: usize,
+        psi: f64,
+        at: f64,
+        lifts: bool,
+        first: bool,
+    ) -> FootPlan {
         let g = &self.geometry[leg];
         let l = &self.gait.legs[leg];
         let shift = DVec3::new(0.0, 0.0, at);
@@ -634,6 +910,7 @@ impl Plan {
             foot: 0.0,
             toes: 0.0,
             support: Some(Support::Flat),
+            heading: 0.0,
         };
         let lift = self.duty;
         let roll = l.ball.is_some() && l.toe.is_some();
@@ -646,6 +923,7 @@ impl Plan {
                 foot: f,
                 toes: f,
                 support: Some(Support::Heel),
+                heading: 0.0,
             };
         }
         if !roll || !lifts || psi < HEEL_OFF {
@@ -661,6 +939,7 @@ impl Plan {
                 foot: f,
                 toes: 0.0,
                 support: Some(Support::Ball),
+                heading: 0.0,
             };
         }
         let s = ((psi - toe_roll) / (lift - toe_roll)).min(1.0);
@@ -672,6 +951,7 @@ impl Plan {
             foot: f,
             toes,
             support: Some(Support::Toe),
+            heading: 0.0,
         }
     }
 
@@ -688,9 +968,14 @@ impl Plan {
 
     fn foot(&self, leg: usize, t: f64) -> FootPlan {
         match self.stance(leg, t) {
-            Ok((strike, at, lifts, first)) => {
-                self.stance_foot(leg, (t - strike) / self.cycle, at, lifts, first)
-            }
+            Ok(st) => self.stance_foot(
+                leg,
+                (t - st.strike) / self.cycle,
+                st.at,
+                st.step,
+                st.lifts,
+                st.flat,
+            ),
             Err(s) => {
                 let first = self.swings[leg].first().is_some_and(|f| f.lift == s.lift);
                 let start_strike = if first {
@@ -700,17 +985,18 @@ impl Plan {
                 };
                 // A leg that lifts at the very start lifts a flat foot.
                 let a = if first && s.lift <= 1e-9 {
-                    self.stance_foot(leg, 0.0, s.from, false, true)
+                    self.stance_foot(leg, 0.0, s.from, s.from_step, false, true)
                 } else {
                     self.stance_foot(
                         leg,
                         (s.lift - start_strike) / self.cycle,
                         s.from,
+                        s.from_step,
                         true,
                         first,
                     )
                 };
-                let b = self.stance_foot(leg, 0.0, s.to, true, s.closing);
+                let b = self.stance_foot(leg, 0.0, s.to, s.step, true, s.closing);
                 let u = (t - s.lift) / (s.land - s.lift);
                 let e = smooth(u);
                 let g = &self.geometry[leg];
@@ -731,6 +1017,7 @@ impl Plan {
                     foot,
                     toes,
                     support: None,
+                    heading: a.heading + (b.heading - a.heading) * e,
                 }
             }
         }
@@ -764,11 +1051,11 @@ impl Plan {
         let angle_at = |time: f64, plan: FootPlan| {
             let g = &self.geometry[leg];
             let hip = self.hip_target(leg, time, self.height(time));
-            let (thigh, knee) = g.solve(yz(plan.ankle - hip), 0.0, false);
+            let (thigh, knee) = g.solve(sagittal(plan.heading, plan.ankle - hip), 0.0, false);
             plan.foot - thigh - knee
         };
         let before = self.foot(leg, s.lift - 1e-9);
-        let after = self.stance_foot(leg, 0.0, s.to, true, s.closing);
+        let after = self.stance_foot(leg, 0.0, s.to, s.step, true, s.closing);
         let a = angle_at(s.lift, before);
         let b = angle_at(s.land, after);
         let e = smooth((t - s.lift) / (s.land - s.lift));
@@ -802,8 +1089,8 @@ impl Plan {
     fn primary(&self, t: f64) -> Option<usize> {
         let mut best: Option<(usize, f64)> = None;
         for leg in 0..self.gait.legs.len() {
-            if let Ok((strike, _, _, flat)) = self.stance(leg, t) {
-                if self.foot(leg, t).support == Some(Support::Toe) {
+            if let Ok(Stance { strike, flat, .. }) = self.stance(leg, t) {
+                if self.curvature == 0.0 && self.foot(leg, t).support == Some(Support::Toe) {
                     return Some(leg);
                 }
                 // The closing step's foot is set down beside the other, which still carries.
@@ -829,12 +1116,18 @@ pub struct Walk {
     now: f64,
     /// The primary leg of the last frame.
     last_primary: Option<usize>,
+    /// Which legs supported in the last frame (all, before the first).
+    supported: Vec<bool>,
+    /// Each leg's abduction (degrees) in its last supporting frame.
+    beta: Vec<f64>,
 }
 
 impl Walk {
-    pub fn new(sim: &Processor, gait: Gait, frames: Option<u32>) -> Result<Walk, String> {
+    pub fn new(sim: &Processor, mut gait: Gait, frames: Option<u32>) -> Result<Walk, String> {
+        gait.frames = frames.or(gait.frames);
         let plan = Plan::new(sim.figure(), gait)?;
         let frames = frames.unwrap_or_else(|| plan.frames());
+        let legs = plan.gait.legs.len();
         Ok(Walk {
             body: sim.figure().root().ok_or("the figure is empty")?,
             plan,
@@ -843,6 +1136,8 @@ impl Walk {
             limit: None,
             now: 0.0,
             last_primary: None,
+            supported: Vec::new(),
+            beta: vec![0.0; legs],
         })
     }
 
@@ -868,12 +1163,18 @@ impl Walk {
 
     /// Moves leg `i` by local bends of hip, knee, ankle (and ball of the foot) so that its
     /// foot is where `plan` puts it: still, if it supports; on its path, if it swings.
+    ///
+    /// With `abduct` (where the ankle is), the hip also turns the leg's plane about the
+    /// foot's forward axis, so that the ankle keeps its place sideways too: a supporting leg
+    /// that is not the primary, whose hip the trunk carries off its foot's line in a turn.
+    /// The ankle turns the foot back to its planned pitch, without a roll.
     fn place(
         &mut self,
         sim: &mut Processor,
         i: usize,
         plan: FootPlan,
         t: f64,
+        abduct: Option<DVec3>,
     ) -> Result<(), (Request, Refusal)> {
         let leg = self.plan.gait.legs[i].clone();
         let leg = &leg;
@@ -881,7 +1182,31 @@ impl Walk {
         let g = self.plan.geometry[i].clone();
         let hip = sim.position(leg.hip);
         let knee_now = sim.angles(leg.knee)[0];
-        let (mut thigh, mut knee) = g.solve(yz(plan.ankle - hip), knee_now, plan.support.is_some());
+        let facing = DQuat::from_rotation_y(plan.heading.to_radians());
+        // The abduction: the leg, bent in its plane, keeps its ankle `ox` sideways of the
+        // hip; tilting that plane by `beta` about the foot's forward axis reaches `v`.
+        let mut beta = 0.0;
+        if let Some(ankle) = abduct {
+            let mut v = facing.inverse() * (plan.ankle - hip);
+            v.x = (facing.inverse() * (ankle - hip)).x;
+            let ox = g.ankle0.x - g.hip0.x;
+            let down = -(v.x * v.x + v.y * v.y - ox * ox).max(0.0).sqrt();
+            beta = wrap((v.y.atan2(v.x) - down.atan2(ox)).to_degrees());
+        } else if let Err(swing) = self.plan.stance(i, t) {
+            // A foot lifted from an abducted stance comes back into the leg's plane by
+            // the landing.
+            let u = (t - swing.lift) / (swing.land - swing.lift);
+            beta = self.beta[i] * (1.0 - smooth(u));
+        }
+        if plan.support.is_some() {
+            self.beta[i] = beta;
+        }
+        // The ankle's place in the leg's (tilted) plane: (down, ahead).
+        let in_plane = |ankle: DVec3| {
+            let v = DQuat::from_rotation_z(-beta.to_radians()) * (facing.inverse() * (ankle - hip));
+            (v.y, v.z)
+        };
+        let (mut thigh, mut knee) = g.solve(in_plane(plan.ankle), knee_now, plan.support.is_some());
         if plan.support.is_none() {
             // In the air the ankle's angle, not the foot's pitch, goes from its value at
             // the lift to its value at the heel strike; the ankle rises if a toe would
@@ -913,7 +1238,7 @@ impl Walk {
                     break;
                 }
                 plan.ankle.y += floor - lowest + 1e-9;
-                (thigh, knee) = g.solve(yz(plan.ankle - hip), knee_now, false);
+                (thigh, knee) = g.solve(in_plane(plan.ankle), knee_now, false);
             }
             plan.foot = thigh + knee + alpha;
         }
@@ -923,7 +1248,11 @@ impl Walk {
         } else {
             sim.pose().frames[parent as usize]
         };
-        let relative = pframe.inverse() * DQuat::from_rotation_x(thigh.to_radians());
+        // The thigh in the leg's sagittal plane, which faces the foot's heading.
+        let thigh_frame = facing
+            * DQuat::from_rotation_z(beta.to_radians())
+            * DQuat::from_rotation_x(thigh.to_radians());
+        let relative = pframe.inverse() * thigh_frame;
         let axes = sim.figure().axes[leg.hip as usize];
         let mut previous = [0.0; 3];
         previous[..axes.len()].copy_from_slice(sim.angles(leg.hip));
@@ -934,9 +1263,26 @@ impl Walk {
         }
         let d = knee - sim.angles(leg.knee)[0];
         self.issue(sim, Request::bend(leg.knee, Axis::X, d))?;
-        let ankle_x = plan.foot - (thigh + knee);
-        let d = ankle_x - sim.angles(leg.ankle)[0];
-        self.issue(sim, Request::bend(leg.ankle, Axis::X, d))?;
+        let ankle_axes = sim.figure().axes[leg.ankle as usize];
+        // In the leg's plane only x turns (and a roll left from an abduction goes);
+        // otherwise the foot's pitch in its own plane, decomposed in the ankle's axes.
+        let ankle = if beta == 0.0 {
+            let mut a = [0.0; 3];
+            if let Some(slot) = ankle_axes.iter().position(|d| d.axis == Axis::X) {
+                a[slot] = plan.foot - (thigh + knee);
+            }
+            a
+        } else {
+            let shank = thigh_frame * DQuat::from_rotation_x(knee.to_radians());
+            let foot = facing * DQuat::from_rotation_x(plan.foot.to_radians());
+            let mut previous = [0.0; 3];
+            previous[..ankle_axes.len()].copy_from_slice(sim.angles(leg.ankle));
+            rotation::decompose(shank.inverse() * foot, &ankle_axes, previous).angles
+        };
+        for (slot, decl) in ankle_axes.iter().enumerate() {
+            let d = ankle[slot] - sim.angles(leg.ankle)[slot];
+            self.issue(sim, Request::bend(leg.ankle, decl.axis, d))?;
+        }
         if let Some(ball) = leg.ball {
             let d = (plan.toes - plan.foot) - sim.angles(ball)[0];
             self.issue(sim, Request::bend(ball, Axis::X, d))?;
@@ -951,13 +1297,27 @@ impl Walk {
         let height = self.plan.height(t);
         let legs = self.plan.gait.legs.clone();
         let feet: Vec<FootPlan> = (0..legs.len()).map(|l| self.plan.foot(l, t)).collect();
-        let primary = self.plan.primary(t);
+        // The leg the plan says carries; but a foot that lands in this frame is set down
+        // from its hip after the body has moved (by local bends), and carries from the next
+        // frame on, while the last primary still supports.
+        let landed: Vec<bool> = (0..legs.len())
+            .map(|i| feet[i].support.is_some() && !self.supported.get(i).copied().unwrap_or(true))
+            .collect();
+        let mut primary = self.plan.primary(t);
+        if let (Some(p), Some(q)) = (primary, self.last_primary) {
+            if p != q && landed[p] && feet[q].support.is_some() {
+                primary = Some(q);
+            }
+        }
+        self.supported = feet.iter().map(|f| f.support.is_some()).collect();
         let body = self.body;
+        // Where each ankle was at the end of the last frame: a supporting foot stays there.
+        let ankles: Vec<DVec3> = legs.iter().map(|l| sim.position(l.ankle)).collect();
         // 1. The primary leg, from the ground up, by global pivots. A leg that has just
         // become the primary (it has just landed) is first set on its planned place: the
         // pivots keep its foot wherever the last frame of its swing left it.
-        if let Some(p) = primary.filter(|&p| Some(p) != self.last_primary) {
-            self.place(sim, p, feet[p], t)?;
+        if let Some(p) = primary.filter(|&p| Some(p) != self.last_primary && landed[p]) {
+            self.place(sim, p, feet[p], t, None)?;
         }
         self.last_primary = primary;
         if let Some(p) = primary {
@@ -966,7 +1326,12 @@ impl Walk {
             let g = &self.plan.geometry[p];
             let hip = self.plan.hip_target(p, t, height);
             let knee_now = sim.angles(leg.knee)[0];
-            let (thigh, knee) = g.solve(yz(plan.ankle - hip), knee_now, true);
+            let (thigh, knee) = g.solve(sagittal(plan.heading, plan.ankle - hip), knee_now, true);
+            // The pivots below are about `body`'s x, the global x: they work in the stance
+            // foot's plane only while the foot points along +z. So the whole figure first
+            // turns rigidly about the vertical through a leaf of that foot (a leaf has no
+            // orientation to keep, and is on the axis) until it does, by the foot's heading
+            // as measured, and turns back at the end; the foot itself ends where it was.
             // Pitches are of the segment *from* the hip down: the ankle-to-hip chain is the
             // same rotations.
             let shank = thigh + knee;
@@ -980,6 +1345,15 @@ impl Walk {
                 _ if foot_now < 0.0 => leg.heel,
                 _ => leg.ball,
             };
+            // The turn's centre stays still through the pivots that follow: the last joint
+            // (a leaf) below the first of them.
+            let still = support.unwrap_or(leg.ankle);
+            let leaf = sim.figure().subtree_end[still as usize] - 1;
+            let yaw = sim.figure().axes[body as usize].get(Axis::Y).is_some();
+            let facing = heading_of(sim.pose().frames[leg.ankle as usize]);
+            if yaw {
+                self.issue(sim, Request::pivot(body, &[leaf], Axis::Y, -facing))?;
+            }
             if let Some(s) = support {
                 self.issue(
                     sim,
@@ -992,6 +1366,16 @@ impl Walk {
             self.issue(sim, Request::pivot(body, &[leg.knee], Axis::X, d))?;
             let b = sim.angles(body)[0];
             self.issue(sim, Request::pivot(body, &[leg.hip], Axis::X, -b))?;
+            // The trunk turns to the path's heading about the supporting hip's vertical
+            // (the hip's own rotation): the supporting leg and foot stay as they are.
+            if yaw {
+                let slot = sim.figure().axes[body as usize]
+                    .iter()
+                    .position(|d| d.axis == Axis::Y)
+                    .expect("declared");
+                let d = wrap(self.plan.heading(t) - facing - sim.angles(body)[slot]);
+                self.issue(sim, Request::pivot(body, &[leg.hip], Axis::Y, d))?;
+            }
             // 2. Pelvis rotation and list about the primary hip.
             if let Some(pelvis) = self.plan.gait.pelvis {
                 let (r, l) = self.plan.pelvis_angles(t);
@@ -1006,11 +1390,21 @@ impl Walk {
                     }
                 }
             }
+            if yaw {
+                self.issue(sim, Request::pivot(body, &[leaf], Axis::Y, facing))?;
+            }
         }
         // 3. The other legs by local bends.
         for (i, &foot) in feet.iter().enumerate() {
             if Some(i) != primary {
-                self.place(sim, i, foot, t)?;
+                // Only a turn carries a hip off its foot's line; a leg that carries next
+                // must be in its plane (the primary's pivots are about x).
+                let turning = self.plan.turn != 0.0;
+                let keep = foot
+                    .support
+                    .filter(|_| turning && !landed[i])
+                    .map(|_| ankles[i]);
+                self.place(sim, i, foot, t, keep)?;
             }
         }
         // 4. Arms, opposite to the legs.
@@ -1077,6 +1471,9 @@ pub static WALK: Spec = Spec {
         Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: Default::Number(0.0), help: "step length (0: 0.76 × the leg length)" },
         Param { name: "cadence", kind: ParamKind::Number { min: 0.0, max: 400.0 }, default: Default::Number(0.0), help: "steps per minute (0: from the stride, Boulic et al. 1990)" },
         Param { name: "fps", kind: ParamKind::Number { min: 1.0, max: 1000.0 }, default: Default::Number(30.0), help: "frames per second" },
+        Param { name: "turn", kind: ParamKind::Number { min: -MAX_TURN, max: MAX_TURN }, default: Default::Number(0.0), help: "degrees to turn each step, + to the left (0: straight ahead)" },
+        Param { name: "to_x", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: Default::Number(0.0), help: "a target to walk to along an arc: how far to the left of the start (figure units; with to_z, sets steps, stride and turn)" },
+        Param { name: "to_z", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: Default::Number(0.0), help: "a target to walk to along an arc: how far ahead of the start (figure units; to_x 0 to_z 0: no target)" },
         Param { name: "left", kind: ParamKind::Joints(6), default: Default::Joints(HUMAN_LEFT), help: "the left leg: hip knee ankle ball toe heel" },
         Param { name: "right", kind: ParamKind::Joints(6), default: Default::Joints(HUMAN_RIGHT), help: "the right leg: hip knee ankle ball toe heel" },
         Param { name: "pelvis", kind: ParamKind::Joints(1), default: Default::Joints(&["pelvis"]), help: "the pelvis (rotation and list)" },
@@ -1118,6 +1515,9 @@ pub static TRIPOD: Spec = Spec {
         Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: Default::Number(0.0), help: "step length (0: 0.76 × the leg length)" },
         Param { name: "cadence", kind: ParamKind::Number { min: 0.0, max: 400.0 }, default: Default::Number(0.0), help: "steps per minute (0: from the stride)" },
         Param { name: "fps", kind: ParamKind::Number { min: 1.0, max: 1000.0 }, default: Default::Number(30.0), help: "frames per second" },
+        Param { name: "turn", kind: ParamKind::Number { min: -MAX_TURN, max: MAX_TURN }, default: Default::Number(0.0), help: "degrees to turn each step, + to the left (0: straight ahead)" },
+        Param { name: "to_x", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: Default::Number(0.0), help: "a target to walk to along an arc: how far to the left of the start (figure units; with to_z, sets steps, stride and turn)" },
+        Param { name: "to_z", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: Default::Number(0.0), help: "a target to walk to along an arc: how far ahead of the start (figure units; to_x 0 to_z 0: no target)" },
         Param { name: "legs", kind: ParamKind::Joints(18), default: Default::Joints(DRAGON_LEGS), help: "six legs, hip knee ankle each: the first tripod, then the second" },
     ],
     validate,
@@ -1125,22 +1525,37 @@ pub static TRIPOD: Spec = Spec {
     frames: Some(frames_of),
 };
 
+/// A checked call's value of the parameter `name`.
+fn arg<'a>(call: &'a Call, name: &str) -> &'a crate::motor::Arg {
+    let i = call
+        .spec
+        .params
+        .iter()
+        .position(|p| p.name == name)
+        .expect("a parameter of the spec");
+    &call.args[i]
+}
+
 /// The gait a checked call asks for.
 pub fn gait_of(call: &Call) -> Gait {
-    let n = |i: usize| call.args[i].number();
+    let n = |name: &str| arg(call, name).number();
+    let (x, z) = (n("to_x"), n("to_z"));
     let mut gait = Gait {
         legs: Vec::new(),
         pelvis: None,
         arms: None,
-        steps: n(0) as u32,
-        distance: n(1),
-        stride: n(2),
-        cadence: n(3),
-        fps: n(4),
+        steps: n("steps") as u32,
+        distance: n("distance"),
+        stride: n("stride"),
+        cadence: n("cadence"),
+        fps: n("fps"),
+        frames: (call.frames > 1).then_some(call.frames),
+        turn: n("turn"),
+        target: (x != 0.0 || z != 0.0).then_some((x, z)),
     };
     if call.spec.name == "walk" {
-        for (group, arg) in [(0, &call.args[5]), (1, &call.args[6])] {
-            let j = arg.joints();
+        for (group, side) in [(0, "left"), (1, "right")] {
+            let j = arg(call, side).joints();
             gait.legs.push(Leg {
                 hip: j[0],
                 knee: j[1],
@@ -1151,11 +1566,11 @@ pub fn gait_of(call: &Call) -> Gait {
                 group,
             });
         }
-        gait.pelvis = Some(call.args[7].joints()[0]);
-        let a = call.args[8].joints();
+        gait.pelvis = Some(arg(call, "pelvis").joints()[0]);
+        let a = arg(call, "arms").joints();
         gait.arms = Some([(a[0], a[1]), (a[2], a[3])]);
     } else {
-        let j = call.args[5].joints();
+        let j = arg(call, "legs").joints();
         for (i, leg) in j.chunks(3).enumerate() {
             gait.legs.push(Leg {
                 hip: leg[0],
@@ -1181,6 +1596,15 @@ fn validate(call: &Call, figure: &Figure) -> Result<(), String> {
         ));
     }
     let gait = gait_of(call);
+    if (gait.turn != 0.0 || gait.target.is_some())
+        && figure.axes[body as usize].get(Axis::Y).is_none()
+    {
+        return Err(format!(
+            "`{}` turns `{}` about y to change its heading, which it does not declare",
+            call.spec.name,
+            figure.name(body)
+        ));
+    }
     let below = |low: JointId, high: JointId| figure.subtree(high).contains(&low) && low != high;
     for leg in &gait.legs {
         let (h, k, a) = (leg.hip, leg.knee, leg.ankle);

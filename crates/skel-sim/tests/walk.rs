@@ -340,3 +340,121 @@ fn a_tripod_stride_the_wrists_cannot_take_is_refused() {
     let stride = planned_stride(&sim, "tripod\n");
     assert!(stride > 0.2 && stride < 0.9, "{stride}");
 }
+
+/// The heading (degrees about y from +z, + to the left) of a joint's z axis, from a frame.
+fn heading(pose: &Pose, joint: usize) -> f64 {
+    let z = pose.frames[joint] * glam::DVec3::Z;
+    z.x.atan2(z.z).to_degrees()
+}
+
+/// The most any frame has its lowest foot joint above the ground: 0 when some foot always
+/// stands on it.
+fn worst_contact(sim: &Processor, frames: &[Pose]) -> f64 {
+    let feet: Vec<usize> = HUMAN_FEET.iter().map(|n| id(sim, n) as usize).collect();
+    frames
+        .iter()
+        .map(|p| {
+            feet.iter()
+                .map(|&j| p.positions[j].y)
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// A turning walk's criteria from its frames: feet still while they support, nothing below
+/// the ground, some foot always on it, every joint in range (and, by `run`, nothing
+/// shortened); returns the frames.
+fn check_turning(script: &str, stride: f64) -> (Processor, Vec<Pose>) {
+    let (sim, frames) = run(human(), script);
+    let m = measure(&sim, &frames, HUMAN_FEET, 1e-3);
+    let contact = worst_contact(&sim, &frames);
+    eprintln!(
+        "human `{}`: {} frames; slip {:.3e} ({:.3}% of the stride); lowest {:.3e}; worst contact {contact:.3e}; violations {}",
+        script.trim(),
+        frames.len(),
+        m.slip,
+        100.0 * m.slip / stride,
+        m.lowest,
+        m.violations
+    );
+    assert!(m.slip < 0.01 * stride, "slip {}", m.slip);
+    assert!(m.lowest >= -1e-3, "lowest {}", m.lowest);
+    assert!(contact <= 3e-3, "no foot on the ground: {contact}");
+    assert_eq!(m.violations, 0);
+    (sim, frames)
+}
+
+#[test]
+fn the_human_walks_a_gentle_curve_to_the_left() {
+    let (sim, frames) = check_turning("walk steps 8 turn 5\n", 0.7);
+    let pelvis = id(&sim, "pelvis") as usize;
+    let turned = heading(frames.last().unwrap(), pelvis) - heading(&frames[0], pelvis);
+    eprintln!("turned {turned:.3}° of 40°");
+    assert!((turned - 40.0).abs() < 1.0, "turned {turned}");
+    // A left turn ends to the left (+x) of the start.
+    let end = frames.last().unwrap().positions[pelvis];
+    assert!(end.x > 1.0, "{end}");
+    // Every foot lands turned a step's turn more than the last of its side: each heel
+    // strike's heading, measured from the foot.
+    let ankle = id(&sim, "l_ankle") as usize;
+    let strikes = touchdowns(&frames, id(&sim, "l_heel") as usize, 1e-3);
+    let headings: Vec<f64> = strikes
+        .iter()
+        .map(|&f| heading(&frames[f], ankle))
+        .collect();
+    for w in headings.windows(2) {
+        assert!(
+            (w[1] - w[0] - 10.0).abs() < 1.0,
+            "left foot headings {headings:?}"
+        );
+    }
+}
+
+#[test]
+fn the_human_walks_a_curve_to_the_right_at_the_papers_88_frames() {
+    let (sim, frames) = check_turning("walk steps 8 turn -5 over 88\n", 0.7);
+    assert_eq!(frames.len(), 89);
+    let pelvis = id(&sim, "pelvis") as usize;
+    let turned = heading(frames.last().unwrap(), pelvis) - heading(&frames[0], pelvis);
+    assert!((turned + 40.0).abs() < 1.0, "turned {turned}");
+}
+
+#[test]
+fn the_human_walks_to_a_target_point() {
+    for (x, z) in [(1.0, 3.0), (-1.2, 3.5)] {
+        let script = format!("walk to_x {x} to_z {z}\n");
+        let stride = planned_stride(&human(), &script);
+        let (sim, frames) = check_turning(&script, stride);
+        let pelvis = id(&sim, "pelvis") as usize;
+        let (start, end) = (
+            frames[0].positions[pelvis],
+            frames.last().unwrap().positions[pelvis],
+        );
+        let miss = ((end.x - start.x - x).powi(2) + (end.z - start.z - z).powi(2)).sqrt();
+        let distance = x.hypot(z);
+        eprintln!(
+            "to ({x}, {z}): ended {miss:.4} from it ({:.2}% of {distance:.3})",
+            100.0 * miss / distance
+        );
+        assert!(miss < 0.02 * distance, "ended {miss} from the target");
+    }
+}
+
+#[test]
+fn a_target_behind_or_a_sharp_turn_is_refused() {
+    let sim = human();
+    for (script, says) in [
+        ("walk to_x 3 to_z -1\n", "off straight ahead"),
+        ("walk to_x 3 to_z 1\n", "off straight ahead"),
+        ("walk turn 12\n", "turn"),
+    ] {
+        let (_, diagnostics) =
+            check_moves(script, FileId(2), sim.figure(), ScriptOptions::default());
+        assert_eq!(diagnostics.len(), 1, "{script}: {diagnostics:?}");
+        assert!(
+            diagnostics[0].message.contains(says),
+            "{script}: {}",
+            diagnostics[0].message
+        );
+    }
+}
