@@ -35,15 +35,51 @@ pub fn completions(analysis: &Analysis, side: Side, offset: usize) -> Vec<Comple
     let figure = &analysis.checked.figure;
     let mut out = Vec::new();
     if side == Side::Coords {
-        // Joints that have no coordinates yet, as whole lines to fill in.
-        let in_entry = analysis.coords_tree.as_ref().is_some_and(|t| {
-            t.entries
+        // Inside a line: after the position, the `axis` clause; after its angles, an order.
+        if let Some(tree) = &analysis.coords_tree {
+            let entry = tree
+                .entries
                 .iter()
-                .any(|e| e.name.end as usize <= offset && offset <= e.span.end as usize)
-        });
-        if in_entry {
-            return out;
+                .find(|e| e.name.end as usize <= offset && offset <= e.span.end as usize);
+            if let Some(e) = entry {
+                if e.semi.is_some_and(|semi| offset > semi.start as usize) {
+                    return out;
+                }
+                let before = |w: &&skel_syntax::tree::Word| (w.span.end as usize) < offset;
+                match tree.orientation_words(e) {
+                    None if tree.position_words(e).iter().filter(before).count() == 3 => {
+                        let mut c = item(
+                            skel_syntax::builder::AXIS_KEYWORD,
+                            CompletionKind::Keyword,
+                            "initial orientation of the local axes: axis AX AY AZ ORDER (degrees about global x, y, z)",
+                            0,
+                        );
+                        c.insert = format!("{} ", skel_syntax::builder::AXIS_KEYWORD);
+                        out.push(c);
+                    }
+                    Some((keyword, words))
+                        if (keyword.span.end as usize) < offset
+                            && words.iter().filter(before).count() == 3 =>
+                    {
+                        for (rank, order) in ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
+                            .into_iter()
+                            .enumerate()
+                        {
+                            let first = order[..1].to_ascii_lowercase();
+                            out.push(item(
+                                order,
+                                CompletionKind::Axis,
+                                &format!("rotation order: about global {first} first"),
+                                rank as u8,
+                            ));
+                        }
+                    }
+                    _ => {}
+                }
+                return out;
+            }
         }
+        // Joints that have no coordinates yet, as whole lines to fill in.
         for j in 0..figure.len() as u32 {
             if figure.coords_at[j as usize].is_none() {
                 let name = figure.name(j);

@@ -84,6 +84,13 @@ pub(crate) fn joint_markdown(figure: &skel_model::Figure, name: &str) -> String 
                 if [x, y, z].iter().all(|v| v.is_finite()) {
                     let _ = writeln!(md, "\ninitial position: ({x}, {y}, {z})");
                 }
+                let [qx, qy, qz, qw] = figure.orientation(j);
+                if qw != 1.0 {
+                    let _ = writeln!(
+                        md,
+                        "\ninitial orientation of the local axes (quaternion x, y, z, w): ({qx:.6}, {qy:.6}, {qz:.6}, {qw:.6})"
+                    );
+                }
                 if let Some(len) = figure.segment_length(j) {
                     let _ = writeln!(
                         md,

@@ -3,6 +3,7 @@
 
 use crate::{Analysis, Side};
 use skel_diagnostics::FileId;
+use skel_syntax::builder::AXIS_KEYWORD;
 use skel_syntax::lexer::{Lexer, Tok};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -45,6 +46,10 @@ pub fn semantic_tokens(analysis: &Analysis, side: Side) -> Vec<(usize, usize, To
     // In a skeleton, words between a label and `;` are a declaration's: axes and bounds.
     let mut in_decl = false;
     let mut word_index = 0usize;
+    // In a coordinate file, whether the current line's `axis` clause has begun: its keyword
+    // is a keyword and its order an axis word, not joints.
+    let mut in_entry = false;
+    let mut in_clause = false;
     for (s, tok, e) in lexer.by_ref().flatten() {
         match tok {
             Tok::Begin | Tok::End => out.push((s, e, TokenKind::Keyword, 0)),
@@ -57,8 +62,15 @@ pub fn semantic_tokens(analysis: &Analysis, side: Side) -> Vec<(usize, usize, To
                 let bits = 1 | if rigid(name) { 2 } else { 0 };
                 out.push((s, name_end as usize, TokenKind::Joint, bits));
                 in_decl = side == Side::Skeleton;
+                in_entry = side == Side::Coords;
+                in_clause = false;
                 word_index = 0;
             }
+            Tok::Name if in_entry && !in_clause && &text[s..e] == AXIS_KEYWORD => {
+                out.push((s, e, TokenKind::Keyword, 0));
+                in_clause = true;
+            }
+            Tok::Name if in_clause => out.push((s, e, TokenKind::Axis, 0)),
             Tok::Name if in_decl => {
                 out.push((
                     s,
@@ -76,7 +88,11 @@ pub fn semantic_tokens(analysis: &Analysis, side: Side) -> Vec<(usize, usize, To
                 let bits = if rigid(&text[s..e]) { 2 } else { 0 };
                 out.push((s, e, TokenKind::Joint, bits));
             }
-            Tok::Semi => in_decl = false,
+            Tok::Semi => {
+                in_decl = false;
+                in_entry = false;
+                in_clause = false;
+            }
             _ => {}
         }
     }

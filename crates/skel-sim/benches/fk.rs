@@ -477,9 +477,7 @@ fn k_chain(sim: &Processor) -> (k::Chain<f64>, Vec<usize>) {
 fn k_positions(figure: &Figure, angles: &[[f64; 3]]) -> Vec<f64> {
     let mut out = Vec::new();
     for (j, a) in angles.iter().enumerate() {
-        for slot in 0..figure.axes[j].len() {
-            out.push(a[slot].to_radians());
-        }
+        out.extend(a[..figure.axes[j].len()].iter().map(|d| d.to_radians()));
     }
     out
 }

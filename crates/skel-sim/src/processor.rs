@@ -253,7 +253,12 @@ impl Processor {
             }
         }
         let rest_inverse = rest.iter().map(|q| q.inverse()).collect();
-        let fk_axes = figure.axes.iter().map(FkAxes::of).collect();
+        let fk_axes = figure
+            .axes
+            .iter()
+            .zip(&rest)
+            .map(|(set, &rest)| FkAxes::of(set, rest == DQuat::IDENTITY))
+            .collect();
         let (lo, hi) = positions.iter().fold(
             (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
             |(lo, hi), &p| (lo.min(p), hi.max(p)),
@@ -390,7 +395,6 @@ impl Processor {
             let given = angles.get(j).copied().unwrap_or([0.0; 3]);
             let axes = &fk_axes[j];
             let mut used = [0.0; 3];
-            let mut local = DQuat::IDENTITY;
             for (slot, &value) in given.iter().enumerate() {
                 if slot >= axes.len as usize {
                     if value != 0.0 {
@@ -406,35 +410,40 @@ impl Processor {
                     self.report_angle(report, j, slot, value);
                 }
                 used[slot] = value;
-                if value != 0.0 {
-                    local *= about_index(axes.axis[slot], value);
-                }
             }
             out.angles[j] = used;
             let p = parent[j];
-            // A joint that does not turn, on a parent exactly where it starts, is exactly
-            // where it starts: copied, so that zero angles give the initial pose to the bit
-            // (`P_p + (P_j - P_p)` need not round to `P_j`).
-            let unmoved = used == [0.0; 3]
-                && if p == NO_PARENT {
-                    body_position == initial.positions[j]
-                } else {
-                    let pu = p as usize;
-                    out.positions[pu] == initial.positions[pu]
-                        && out.frames[pu] == initial.frames[pu]
-                };
-            if unmoved {
-                out.positions[j] = initial.positions[j];
-                out.frames[j] = initial.frames[j];
-            } else if p == NO_PARENT {
-                out.positions[j] = body_position;
-                out.frames[j] = rest[j] * local;
+            let (position, parent_frame) = if p == NO_PARENT {
+                (body_position, DQuat::IDENTITY)
             } else {
                 let pu = p as usize;
+                // A joint that does not turn, on a parent exactly where it starts, is exactly
+                // where it starts: copied, so that zero angles give the initial pose to the
+                // bit (`P_p + (P_j - P_p)` need not round to `P_j`).
+                if used == [0.0; 3]
+                    && out.positions[pu] == initial.positions[pu]
+                    && out.frames[pu] == initial.frames[pu]
+                {
+                    out.positions[j] = initial.positions[j];
+                    out.frames[j] = initial.frames[j];
+                    continue;
+                }
                 let parent_frame = out.frames[pu];
-                out.positions[j] = out.positions[pu] + parent_frame * offsets[j];
-                out.frames[j] = parent_frame * rest[j] * local;
+                (out.positions[pu] + parent_frame * offsets[j], parent_frame)
+            };
+            // F_j = F_p · (O_p⁻¹ O_j) · R_a1(θ1) · R_a2(θ2) · R_a3(θ3).
+            let mut frame = if axes.rest_is_identity {
+                parent_frame
+            } else {
+                parent_frame * rest[j]
+            };
+            for (&axis, &degrees) in axes.axis.iter().zip(&used).take(axes.len as usize) {
+                if degrees != 0.0 {
+                    frame = turn(frame, axis, degrees);
+                }
             }
+            out.positions[j] = position;
+            out.frames[j] = frame;
         }
     }
 
@@ -737,13 +746,17 @@ struct FkAxes {
     len: u8,
     min: [f64; 3],
     max: [f64; 3],
+    /// Whether the joint's initial frame relative to its parent's is exactly the identity
+    /// (always, without `axis` clauses): a product saved.
+    rest_is_identity: bool,
 }
 
 impl FkAxes {
-    fn of(set: &AxisSet) -> FkAxes {
+    fn of(set: &AxisSet, rest_is_identity: bool) -> FkAxes {
         let mut axes = FkAxes {
             axis: [0; 3],
             len: set.len() as u8,
+            rest_is_identity,
             min: [f64::NEG_INFINITY; 3],
             max: [f64::INFINITY; 3],
         };
@@ -758,15 +771,17 @@ impl FkAxes {
     }
 }
 
-/// The rotation by `degrees` about the coordinate axis of index `axis` (0, 1, 2 for x, y,
-/// z): [`rotation::about`] without the general axis-angle construction.
+/// `q · R_a(degrees)` for the coordinate axis of index `axis` (0, 1, 2 for x, y, z): the
+/// quaternion product with a rotation that has two non-zero components, in half the
+/// multiplications of a general product.
 #[inline(always)]
-fn about_index(axis: u8, degrees: f64) -> DQuat {
-    let (s, c) = (degrees.to_radians() * 0.5).sin_cos();
+fn turn(q: DQuat, axis: u8, degrees: f64) -> DQuat {
+    let (s, c) = rotation::sin_cos(degrees.to_radians() * 0.5);
+    let DQuat { x, y, z, w } = q;
     match axis {
-        0 => DQuat::from_xyzw(s, 0.0, 0.0, c),
-        1 => DQuat::from_xyzw(0.0, s, 0.0, c),
-        _ => DQuat::from_xyzw(0.0, 0.0, s, c),
+        0 => DQuat::from_xyzw(w * s + x * c, y * c + z * s, z * c - y * s, w * c - x * s),
+        1 => DQuat::from_xyzw(x * c - z * s, w * s + y * c, x * s + z * c, w * c - y * s),
+        _ => DQuat::from_xyzw(x * c + y * s, y * c - x * s, w * s + z * c, w * c - z * s),
     }
 }
 

@@ -28,6 +28,60 @@ pub fn about(axis: Axis, degrees: f64) -> DQuat {
     DQuat::from_axis_angle(unit(axis), degrees.to_radians())
 }
 
+/// `(sin x, cos x)` for `x` in radians, within a few units in the last place of the exact
+/// values (the tests compare it with the standard library's over a wide range).
+///
+/// Forward kinematics spends most of its time on the sine and cosine of half of every angle
+/// (a CMU skeleton has 59 angles per frame), and `f64::sin_cos` is two library calls that
+/// reduce the argument twice. This reduces it once (Cody–Waite, by π/2, exact for angles up
+/// to millions of turns; beyond that it defers to the library) and evaluates both fdlibm
+/// kernels' polynomials on `[-π/4, π/4]`: several times faster, and branch-light.
+#[inline]
+#[allow(clippy::excessive_precision)] // fdlibm's constants, as published
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    // π/2 in three parts: the first has 33 significant bits, so `k · PIO2_1` is exact for
+    // |k| < 2^20 (fdlibm's `pio2_1`, `pio2_2`, `pio2_2t`).
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+    const PIO2_2: f64 = 6.077_100_506_303_965_976_6e-11;
+    const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
+    // fdlibm's __kernel_sin and __kernel_cos coefficients.
+    const S: [f64; 6] = [
+        -1.666_666_666_666_663_243_48e-1,
+        8.333_333_333_322_489_461_24e-3,
+        -1.984_126_982_985_794_931_34e-4,
+        2.755_731_370_707_006_767_89e-6,
+        -2.505_076_025_340_686_341_95e-8,
+        1.589_690_995_211_550_102_21e-10,
+    ];
+    const C: [f64; 6] = [
+        4.166_666_666_666_660_190_37e-2,
+        -1.388_888_888_887_410_957_49e-3,
+        2.480_158_728_947_672_941_78e-5,
+        -2.755_731_435_139_066_330_35e-7,
+        2.087_572_321_298_174_827_90e-9,
+        -1.135_964_755_778_819_482_65e-11,
+    ];
+    // Rounded to the nearest integer by adding and removing 1.5 · 2^52 (`f64::round` is a
+    // library call on x86-64 without SSE4.1, as slow as the rest together).
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let q = x * std::f64::consts::FRAC_2_PI;
+    if q.is_nan() || q.abs() >= 1_048_576.0 {
+        return x.sin_cos();
+    }
+    let k = (q + ROUND) - ROUND;
+    let r = (x - k * PIO2_1) - k * PIO2_2 - k * PIO2_2T;
+    let z = r * r;
+    let sin = r + r * z * (S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])))));
+    let cos = 1.0 - 0.5 * z
+        + z * z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));
+    match (k as i64) & 3 {
+        0 => (sin, cos),
+        1 => (cos, -sin),
+        2 => (-sin, -cos),
+        _ => (-cos, sin),
+    }
+}
+
 /// The declared axes of a joint followed by the undeclared ones: a permutation of x, y, z.
 pub fn full_order(axes: &AxisSet) -> [Axis; 3] {
     let mut order = [Axis::X; 3];
@@ -194,6 +248,31 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn sin_cos_agrees_with_the_standard_library() {
+        let mut worst: f64 = 0.0;
+        let mut check = |x: f64| {
+            let (s, c) = sin_cos(x);
+            let (es, ec) = x.sin_cos();
+            worst = worst.max((s - es).abs()).max((c - ec).abs());
+        };
+        // Every hundredth of a degree of half-angles up to ±10 turns, and quadrant edges.
+        for i in -360_000..=360_000 {
+            check(f64::from(i) * 0.01f64.to_radians() * 0.5);
+        }
+        for k in -40..=40 {
+            let edge = f64::from(k) * std::f64::consts::FRAC_PI_4;
+            for d in [-1e-12, -1e-300, 0.0, 1e-300, 1e-12] {
+                check(edge + d);
+            }
+        }
+        for x in [1e5, -3e6, 1e7, 1e300, 123_456.789] {
+            check(x);
+        }
+        assert!(worst < 1e-15, "{worst:e}");
+        assert!(sin_cos(f64::NAN).0.is_nan());
     }
 
     #[test]
