@@ -127,10 +127,15 @@ fn values(
 ) -> Option<[f64; 3]> {
     let mut out = [0.0; 3];
     let mut ok = true;
-    // `AXIS 0 0 20 XYZ`: a mis-written clause, reported once below rather than word by word.
-    let capitalised = words
-        .iter()
-        .position(|w| text[w.span.range()].eq_ignore_ascii_case(AXIS_KEYWORD));
+    // `AXIS 0 0 20 XYZ`: a mis-written clause, reported once below rather than word by word
+    // (only looked for where the count is wrong: a correct line costs nothing more).
+    let capitalised = (words.len() != 3)
+        .then(|| {
+            words
+                .iter()
+                .position(|w| text[w.span.range()].eq_ignore_ascii_case(AXIS_KEYWORD))
+        })
+        .flatten();
     for (k, word) in words[..capitalised.unwrap_or(words.len())]
         .iter()
         .enumerate()

@@ -7,8 +7,9 @@
 //! - Built on `skel-model`'s checked [`skel_model::Figure`]; knows nothing of files,
 //!   terminals or LSP. Script diagnostics use the shared `skel-diagnostics` model.
 //! - Only [`Processor::bend`] moves a figure (and [`Processor::reset`] /
-//!   [`Processor::restore`] put back a pose it had); motor programs issue requests like any
-//!   script and so cannot break a constraint or detach a segment.
+//!   [`Processor::restore`] put back a pose it had, and [`Processor::set_angles`], forward
+//!   kinematics, sets one from joint angles with the bends' semantics); motor programs issue
+//!   requests like any script and so cannot break a constraint or detach a segment.
 //! - Nothing recurses on the depth of the figure; a request walks contiguous id ranges.
 //!
 //! ```
