@@ -7,3 +7,4 @@ cd "$(dirname "$0")/.."
 cargo test --workspace
 bash scripts/test-editors.sh
 bash scripts/test-player.sh
+bash scripts/test-gltf.sh

@@ -3,6 +3,7 @@
 //! `src/bin/` are thin wrappers around it.
 
 pub mod check;
+pub mod export;
 pub mod files;
 pub mod fmt;
 pub mod play;

@@ -240,6 +240,46 @@ enum Command {
         #[arg(long, value_name = "WHEN", default_value = "auto")]
         open_browser: OpenBrowserArg,
     },
+    /// Export a figure, in its initial pose or moved by frames, as BVH or glTF 2.0.
+    ///
+    /// BVH: one joint per skel joint, channels in the order of the declared axes. glTF: a node
+    /// per joint, a skin and a skinned mesh (a bone per segment), and with --frames an
+    /// animation. The format is --to, or the output's extension (docs/interchange.md).
+    /// Exit status: 0 done, 1 errors in the figure or frames of another figure, 2 usage or
+    /// I/O problems.
+    Export {
+        /// The figure: a .skel file (with the .coords beside it) or a bundled one: human,
+        /// dragon, hand.
+        figure: PathBuf,
+        /// The figure's coordinate file, if not the .coords beside it.
+        #[arg(long, value_name = "FILE")]
+        coords: Option<PathBuf>,
+        /// Frames of the figure (skel-frames JSON from skelsim run or walk): the animation.
+        /// Without them, the initial pose.
+        #[arg(long, value_name = "FRAMES.json")]
+        frames: Option<PathBuf>,
+        /// The format (by default from the output's extension). gltf writes FILE.bin beside
+        /// the .gltf.
+        #[arg(long, value_name = "FORMAT")]
+        to: Option<ExportArg>,
+        /// The file to write.
+        #[arg(short, long, value_name = "FILE")]
+        output: PathBuf,
+        /// How to print diagnostics (to stderr).
+        #[arg(long, value_name = "FORMAT", default_value = "human")]
+        message_format: MessageFormat,
+        /// When to colour human output.
+        #[arg(long, value_name = "WHEN", default_value = "auto")]
+        color: ColorChoice,
+    },
+}
+
+/// What `export` writes.
+#[derive(Clone, Copy, ValueEnum)]
+enum ExportArg {
+    Bvh,
+    Gltf,
+    Glb,
 }
 
 /// When `play` opens a browser.
@@ -555,6 +595,33 @@ fn main() {
                 ),
             };
             skel::walk::run(&command, &mut std::io::stderr().lock())
+        }
+        Command::Export {
+            figure,
+            coords,
+            frames,
+            to,
+            output,
+            message_format: messages,
+            color,
+        } => {
+            use skel::export::{ExportCommand, ExportFormat};
+            let command = ExportCommand {
+                figure,
+                coords,
+                frames,
+                format: to.map(|t| match t {
+                    ExportArg::Bvh => ExportFormat::Bvh,
+                    ExportArg::Gltf => ExportFormat::Gltf,
+                    ExportArg::Glb => ExportFormat::Glb,
+                }),
+                output,
+                message_format: message_format(
+                    messages,
+                    colour(color, std::io::stderr().is_terminal()),
+                ),
+            };
+            skel::export::run(&command, &mut std::io::stderr().lock())
         }
         Command::Play {
             input,
