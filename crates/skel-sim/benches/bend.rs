@@ -22,32 +22,20 @@
 //!
 //! `cargo bench -p skel-sim --bench bend` (about two minutes; filter with e.g. `-- chain`).
 
+mod common;
+
+use common::{figure, unit, HUMAN_COORDS, HUMAN_SKEL};
 use criterion::measurement::WallTime;
 use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion, Throughput};
 use glam::DVec3;
-use skel_diagnostics::FileId;
 use skel_model::{Axis, Figure, JointId, NO_PARENT};
 use skel_sim::{Processor, Request};
 use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::Duration;
 
-const HUMAN_SKEL: &str = include_str!("../../../skeletons/human.skel");
-const HUMAN_COORDS: &str = include_str!("../../../skeletons/human.coords");
-
 /// The angle of every request, in degrees.
 const THETA: f64 = 10.0;
-
-fn figure(skel: &str, coords: &str) -> Figure {
-    let mut checked = skel_model::check_skeleton(skel, FileId(0));
-    skel_model::apply_coords_text(&mut checked, coords, FileId(1));
-    assert!(
-        !checked.has_errors(),
-        "{:?}",
-        &checked.diagnostics[..checked.diagnostics.len().min(5)]
-    );
-    checked.figure
-}
 
 /// `body` and a limb of `n` joints `j1 … jn`, on a zigzag 1 cm per joint along y.
 fn chain(n: usize) -> Figure {
@@ -75,14 +63,6 @@ fn chain(n: usize) -> Figure {
 fn tree(joints: usize) -> Figure {
     let g = skel_gen::skeleton(joints, 1);
     figure(&g.skel, &g.coords)
-}
-
-fn unit(axis: Axis) -> k::Vector3<f64> {
-    match axis {
-        Axis::X => k::Vector3::x(),
-        Axis::Y => k::Vector3::y(),
-        Axis::Z => k::Vector3::z(),
-    }
 }
 
 /// The figure as a `k` tree in pre-order: every joint a revolute joint about `axis`, its

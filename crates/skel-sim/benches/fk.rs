@@ -18,28 +18,16 @@
 //!
 //! `cargo bench -p skel-sim --bench fk` (about half a minute).
 
+mod common;
+
+use common::{figure, unit, HUMAN_COORDS, HUMAN_SKEL};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use glam::{DQuat, DVec3};
-use skel_diagnostics::FileId;
 use skel_model::{AngleRange, Axis, Figure, NO_PARENT};
 use skel_sim::{FkReport, Pose, Processor};
 use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::Duration;
-
-const HUMAN_SKEL: &str = include_str!("../../../skeletons/human.skel");
-const HUMAN_COORDS: &str = include_str!("../../../skeletons/human.coords");
-
-fn figure(skel: &str, coords: &str) -> Figure {
-    let mut checked = skel_model::check_skeleton(skel, FileId(0));
-    skel_model::apply_coords_text(&mut checked, coords, FileId(1));
-    assert!(
-        !checked.has_errors(),
-        "{:?}",
-        &checked.diagnostics[..checked.diagnostics.len().min(5)]
-    );
-    checked.figure
-}
 
 /// One bone of CMU subject 11 (`/work/shared/data/mocap/11.asf`): name, parent (`root` for
 /// the top), direction, length, `axis` angles (XYZ), `dof`.
@@ -53,247 +41,38 @@ type Bone = (
 );
 
 /// The bones of 11.asf but `root`, in its hierarchy's pre-order, its numbers rounded.
+#[rustfmt::skip]
 const CMU_BONES: [Bone; 30] = [
-    (
-        "lhipjoint",
-        "root",
-        [0.638, -0.720, 0.274],
-        2.561,
-        [0.0, 0.0, 0.0],
-        "",
-    ),
-    (
-        "lfemur",
-        "lhipjoint",
-        [0.342, -0.940, 0.0],
-        7.332,
-        [0.0, 0.0, 20.0],
-        "x y z",
-    ),
-    (
-        "ltibia",
-        "lfemur",
-        [0.342, -0.940, 0.0],
-        7.808,
-        [0.0, 0.0, 20.0],
-        "x",
-    ),
-    (
-        "lfoot",
-        "ltibia",
-        [0.089, -0.245, 0.965],
-        1.959,
-        [-90.0, 0.0, 20.0],
-        "x z",
-    ),
-    (
-        "ltoes",
-        "lfoot",
-        [0.0, 0.0, 1.0],
-        0.984,
-        [-90.0, 0.0, 20.0],
-        "x",
-    ),
-    (
-        "rhipjoint",
-        "root",
-        [-0.611, -0.740, 0.281],
-        2.492,
-        [0.0, 0.0, 0.0],
-        "",
-    ),
-    (
-        "rfemur",
-        "rhipjoint",
-        [-0.342, -0.940, 0.0],
-        7.151,
-        [0.0, 0.0, -20.0],
-        "x y z",
-    ),
-    (
-        "rtibia",
-        "rfemur",
-        [-0.342, -0.940, 0.0],
-        8.063,
-        [0.0, 0.0, -20.0],
-        "x",
-    ),
-    (
-        "rfoot",
-        "rtibia",
-        [-0.073, -0.202, 0.977],
-        2.053,
-        [-90.0, 0.0, -20.0],
-        "x z",
-    ),
-    (
-        "rtoes",
-        "rfoot",
-        [0.0, 0.0, 1.0],
-        1.034,
-        [-90.0, 0.0, -20.0],
-        "x",
-    ),
-    (
-        "lowerback",
-        "root",
-        [0.002, 0.981, -0.196],
-        2.104,
-        [0.0, 0.0, 0.0],
-        "x y z",
-    ),
-    (
-        "upperback",
-        "lowerback",
-        [0.009, 1.0, -0.008],
-        2.122,
-        [0.0, 0.0, 0.0],
-        "x y z",
-    ),
-    (
-        "thorax",
-        "upperback",
-        [0.005, 0.997, 0.081],
-        2.208,
-        [0.0, 0.0, 0.0],
-        "x y z",
-    ),
-    (
-        "lowerneck",
-        "thorax",
-        [-0.065, 0.985, 0.160],
-        1.786,
-        [0.0, 0.0, 0.0],
-        "x y z",
-    ),
-    (
-        "upperneck",
-        "lowerneck",
-        [0.054, 0.982, -0.183],
-        1.826,
-        [0.0, 0.0, 0.0],
-        "x y z",
-    ),
-    (
-        "head",
-        "upperneck",
-        [0.025, 0.997, -0.080],
-        1.839,
-        [0.0, 0.0, 0.0],
-        "x y z",
-    ),
-    (
-        "lclavicle",
-        "thorax",
-        [0.937, 0.340, -0.076],
-        3.524,
-        [0.0, 0.0, 0.0],
-        "y z",
-    ),
-    (
-        "lhumerus",
-        "lclavicle",
-        [1.0, 0.0, 0.0],
-        5.673,
-        [180.0, -30.0, -90.0],
-        "x y z",
-    ),
-    (
-        "lradius",
-        "lhumerus",
-        [1.0, 0.0, 0.0],
-        3.507,
-        [180.0, -30.0, -90.0],
-        "x",
-    ),
-    (
-        "lwrist",
-        "lradius",
-        [1.0, 0.0, 0.0],
-        1.753,
-        [0.0, 90.0, 90.0],
-        "y",
-    ),
-    (
-        "lhand",
-        "lwrist",
-        [1.0, 0.0, 0.0],
-        0.663,
-        [0.0, 90.0, 90.0],
-        "x z",
-    ),
-    (
-        "lfingers",
-        "lhand",
-        [1.0, 0.0, 0.0],
-        0.534,
-        [0.0, 90.0, 90.0],
-        "x",
-    ),
-    (
-        "lthumb",
-        "lwrist",
-        [0.707, 0.0, 0.707],
-        0.767,
-        [-90.0, 45.0, 0.0],
-        "x z",
-    ),
-    (
-        "rclavicle",
-        "thorax",
-        [-0.937, 0.330, -0.118],
-        3.660,
-        [0.0, 0.0, 0.0],
-        "y z",
-    ),
-    (
-        "rhumerus",
-        "rclavicle",
-        [-1.0, 0.0, 0.0],
-        5.734,
-        [180.0, 30.0, 90.0],
-        "x y z",
-    ),
-    (
-        "rradius",
-        "rhumerus",
-        [-1.0, 0.0, 0.0],
-        3.528,
-        [180.0, 30.0, 90.0],
-        "x",
-    ),
-    (
-        "rwrist",
-        "rradius",
-        [-1.0, 0.0, 0.0],
-        1.764,
-        [0.0, -90.0, -90.0],
-        "y",
-    ),
-    (
-        "rhand",
-        "rwrist",
-        [-1.0, 0.0, 0.0],
-        0.687,
-        [0.0, -90.0, -90.0],
-        "x z",
-    ),
-    (
-        "rfingers",
-        "rhand",
-        [-1.0, 0.0, 0.0],
-        0.554,
-        [0.0, -90.0, -90.0],
-        "x",
-    ),
-    (
-        "rthumb",
-        "rwrist",
-        [-0.707, 0.0, 0.707],
-        0.795,
-        [-90.0, -45.0, 0.0],
-        "x z",
-    ),
+    ("lhipjoint", "root",      [0.638, -0.720, 0.274],  2.561, [0.0, 0.0, 0.0],      ""),
+    ("lfemur",    "lhipjoint", [0.342, -0.940, 0.0],    7.332, [0.0, 0.0, 20.0],     "x y z"),
+    ("ltibia",    "lfemur",    [0.342, -0.940, 0.0],    7.808, [0.0, 0.0, 20.0],     "x"),
+    ("lfoot",     "ltibia",    [0.089, -0.245, 0.965],  1.959, [-90.0, 0.0, 20.0],   "x z"),
+    ("ltoes",     "lfoot",     [0.0, 0.0, 1.0],         0.984, [-90.0, 0.0, 20.0],   "x"),
+    ("rhipjoint", "root",      [-0.611, -0.740, 0.281], 2.492, [0.0, 0.0, 0.0],      ""),
+    ("rfemur",    "rhipjoint", [-0.342, -0.940, 0.0],   7.151, [0.0, 0.0, -20.0],    "x y z"),
+    ("rtibia",    "rfemur",    [-0.342, -0.940, 0.0],   8.063, [0.0, 0.0, -20.0],    "x"),
+    ("rfoot",     "rtibia",    [-0.073, -0.202, 0.977], 2.053, [-90.0, 0.0, -20.0],  "x z"),
+    ("rtoes",     "rfoot",     [0.0, 0.0, 1.0],         1.034, [-90.0, 0.0, -20.0],  "x"),
+    ("lowerback", "root",      [0.002, 0.981, -0.196],  2.104, [0.0, 0.0, 0.0],      "x y z"),
+    ("upperback", "lowerback", [0.009, 1.0, -0.008],    2.122, [0.0, 0.0, 0.0],      "x y z"),
+    ("thorax",    "upperback", [0.005, 0.997, 0.081],   2.208, [0.0, 0.0, 0.0],      "x y z"),
+    ("lowerneck", "thorax",    [-0.065, 0.985, 0.160],  1.786, [0.0, 0.0, 0.0],      "x y z"),
+    ("upperneck", "lowerneck", [0.054, 0.982, -0.183],  1.826, [0.0, 0.0, 0.0],      "x y z"),
+    ("head",      "upperneck", [0.025, 0.997, -0.080],  1.839, [0.0, 0.0, 0.0],      "x y z"),
+    ("lclavicle", "thorax",    [0.937, 0.340, -0.076],  3.524, [0.0, 0.0, 0.0],      "y z"),
+    ("lhumerus",  "lclavicle", [1.0, 0.0, 0.0],         5.673, [180.0, -30.0, -90.0], "x y z"),
+    ("lradius",   "lhumerus",  [1.0, 0.0, 0.0],         3.507, [180.0, -30.0, -90.0], "x"),
+    ("lwrist",    "lradius",   [1.0, 0.0, 0.0],         1.753, [0.0, 90.0, 90.0],    "y"),
+    ("lhand",     "lwrist",    [1.0, 0.0, 0.0],         0.663, [0.0, 90.0, 90.0],    "x z"),
+    ("lfingers",  "lhand",     [1.0, 0.0, 0.0],         0.534, [0.0, 90.0, 90.0],    "x"),
+    ("lthumb",    "lwrist",    [0.707, 0.0, 0.707],     0.767, [-90.0, 45.0, 0.0],   "x z"),
+    ("rclavicle", "thorax",    [-0.937, 0.330, -0.118], 3.660, [0.0, 0.0, 0.0],      "y z"),
+    ("rhumerus",  "rclavicle", [-1.0, 0.0, 0.0],        5.734, [180.0, 30.0, 90.0],  "x y z"),
+    ("rradius",   "rhumerus",  [-1.0, 0.0, 0.0],        3.528, [180.0, 30.0, 90.0],  "x"),
+    ("rwrist",    "rradius",   [-1.0, 0.0, 0.0],        1.764, [0.0, -90.0, -90.0],  "y"),
+    ("rhand",     "rwrist",    [-1.0, 0.0, 0.0],        0.687, [0.0, -90.0, -90.0],  "x z"),
+    ("rfingers",  "rhand",     [-1.0, 0.0, 0.0],        0.554, [0.0, -90.0, -90.0],  "x"),
+    ("rthumb",    "rwrist",    [-0.707, 0.0, 0.707],    0.795, [-90.0, -45.0, 0.0],  "x z"),
 ];
 
 /// The CMU-like humanoid the benchmark measures: today a stand-in written from the numbers
@@ -320,67 +99,37 @@ fn cmu_figure() -> Figure {
             end[0], end[1], end[2], axis[0], axis[1], axis[2]
         );
     }
-    // The hierarchy as compounds: a joint with several dependents is a compound.
-    let children =
-        |p: &str| -> Vec<&str> { CMU_BONES.iter().filter(|b| b.1 == p).map(|b| b.0).collect() };
-    fn write_joint(out: &mut String, name: &str, children: &dyn Fn(&str) -> Vec<&'static str>) {
-        let kids = children(name);
-        match kids.len() {
-            0 => out.push_str(name),
-            1 => {
-                // A limb: follow single children.
-                out.push('(');
-                out.push_str(name);
-                let mut at = kids[0];
-                loop {
-                    let next = children(at);
-                    if next.len() == 1 {
-                        let _ = write!(out, " {at}");
-                        at = next[0];
-                    } else {
-                        out.push(' ');
-                        write_joint(out, at, children);
-                        break;
-                    }
-                }
-                out.push(')');
-            }
-            _ => {
-                let _ = write!(out, "begin {name}");
-                for k in kids {
-                    out.push(' ');
-                    write_limb(out, k, children);
-                }
-                out.push_str(" end");
-            }
-        }
-    }
-    fn write_limb(out: &mut String, first: &str, children: &dyn Fn(&str) -> Vec<&'static str>) {
+    // The hierarchy: a chain of single dependents is a limb, a joint with several a compound.
+    fn write_limb(out: &mut String, first: &str) {
+        let children =
+            |p: &str| -> Vec<&str> { CMU_BONES.iter().filter(|b| b.1 == p).map(|b| b.0).collect() };
         out.push('(');
         let mut at = first;
         loop {
             let next = children(at);
-            match next.len() {
-                0 => {
-                    out.push_str(at);
-                    break;
-                }
-                1 => {
-                    let _ = write!(out, "{at} ");
-                    at = next[0];
-                }
-                _ => {
-                    write_joint(out, at, children);
-                    break;
-                }
+            if next.len() == 1 {
+                let _ = write!(out, "{at} ");
+                at = next[0];
+                continue;
             }
+            if next.is_empty() {
+                out.push_str(at);
+            } else {
+                let _ = write!(out, "begin {at}");
+                for k in next {
+                    out.push(' ');
+                    write_limb(out, k);
+                }
+                out.push_str(" end");
+            }
+            break;
         }
         out.push(')');
     }
     skel.push_str("begin body");
-    for k in children("root") {
+    for bone in CMU_BONES.iter().filter(|b| b.1 == "root") {
         skel.push(' ');
-        write_limb(&mut skel, k, &children);
+        write_limb(&mut skel, bone.0);
     }
     skel.push_str(" end\n");
     let figure = figure(&skel, &coords);
@@ -408,14 +157,6 @@ fn frames(figure: &Figure) -> Vec<Vec<[f64; 3]>> {
                 .collect()
         })
         .collect()
-}
-
-fn unit(axis: Axis) -> k::Vector3<f64> {
-    match axis {
-        Axis::X => k::Vector3::x(),
-        Axis::Y => k::Vector3::y(),
-        Axis::Z => k::Vector3::z(),
-    }
 }
 
 fn k_quat(q: DQuat) -> k::UnitQuaternion<f64> {

@@ -279,22 +279,7 @@ fn a_bend_of_an_oriented_joint_turns_about_its_local_axis() {
 #[test]
 fn a_pivots_angles_are_measured_from_its_initial_frame() {
     // Every joint of the human turned, as an imported skeleton's are.
-    let mut coords = String::new();
-    for (i, line) in HUMAN_COORDS.lines().enumerate() {
-        match line.trim_end().strip_suffix(';') {
-            Some(entry) if entry.contains(':') => coords.push_str(&format!(
-                "{entry} axis {} {} {} ZXY;\n",
-                (i * 37 % 180) as f64 - 90.0,
-                (i * 53 % 120) as f64 - 60.0,
-                (i * 29 % 360) as f64 - 180.0
-            )),
-            _ => {
-                coords.push_str(line);
-                coords.push('\n');
-            }
-        }
-    }
-    let mut sim = skel_sim::Processor::new(figure(HUMAN_SKEL, &coords)).unwrap();
+    let mut sim = oriented_human();
     let (body, hip) = (id(&sim, "body"), id(&sim, "l_hip"));
     let outcome = sim
         .bend(&Request::pivot(body, &[hip], Axis::Y, 10.0))

@@ -18,6 +18,42 @@ pub fn figure(skel: &str, coords: &str) -> skel_model::Figure {
     checked.figure
 }
 
+/// `coords` with an `axis` clause on every line: angles and orders from a fixed
+/// pseudo-random sequence, so that no joint's local axes are parallel to the global ones.
+pub fn oriented_coords(coords: &str) -> String {
+    const ORDERS: [&str; 6] = ["XYZ", "xzy", "YXZ", "yzx", "ZXY", "zyx"];
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let mut out = String::new();
+    for line in coords.lines() {
+        match line.trim_end().strip_suffix(';') {
+            Some(entry) if entry.contains(':') && !line.trim_start().starts_with("/*") => {
+                let mut angle = || (next() % 3600) as f64 / 10.0 - 180.0;
+                let (ax, ay, az) = (angle(), angle(), angle());
+                let order = ORDERS[(next() % 6) as usize];
+                out.push_str(&format!("{entry} axis {ax:.1} {ay:.1} {az:.1} {order};\n"));
+            }
+            _ => {
+                out.push_str(line);
+                out.push('\n');
+            }
+        }
+    }
+    out
+}
+
+/// The bundled human with every joint's local axes turned (see [`oriented_coords`]).
+pub fn oriented_human() -> Processor {
+    let figure = figure(HUMAN_SKEL, &oriented_coords(HUMAN_COORDS));
+    assert!(figure.has_orientations());
+    Processor::new(figure).expect("the human has coordinates")
+}
+
 pub fn human() -> Processor {
     Processor::new(figure(HUMAN_SKEL, HUMAN_COORDS)).expect("the human has coordinates")
 }
