@@ -122,7 +122,8 @@ pub enum Refusal {
     },
     /// The angle is not a finite number.
     NotFinite,
-    /// The figure has no coordinates for some joint.
+    /// The figure has no coordinates for some joint: a finite position, and an orientation
+    /// that is a finite, non-zero quaternion (a checked figure's always is).
     NoCoordinates,
 }
 
@@ -224,14 +225,19 @@ pub struct Processor {
 
 impl Processor {
     /// A processor for a checked figure with coordinates. Refuses a figure some joint of
-    /// which has no (finite) position.
+    /// which has no (finite) position, or an orientation that is no rotation (not finite, or
+    /// zero: only a figure built by hand can have one).
     pub fn new(figure: Figure) -> Result<Processor, Refusal> {
         let n = figure.len();
+        let no_rotation = |q: &[f64; 4]| {
+            !q.iter().all(|c| c.is_finite()) || q.iter().map(|c| c * c).sum::<f64>() < 1e-12
+        };
         if n == 0
             || figure
                 .positions
                 .iter()
                 .any(|p| !p.iter().all(|c| c.is_finite()))
+            || figure.orientations.iter().any(no_rotation)
         {
             return Err(Refusal::NoCoordinates);
         }

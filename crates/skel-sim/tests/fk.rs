@@ -306,3 +306,20 @@ fn pose_from_angles_reuses_the_pose_it_is_given() {
     assert_eq!(out, first);
     assert_eq!(out.positions.len(), n);
 }
+
+#[test]
+fn a_hand_built_figure_with_no_rotation_for_an_orientation_is_refused() {
+    let mut figure = figure(HUMAN_SKEL, HUMAN_COORDS);
+    figure.orientations = vec![[0.0, 0.0, 0.0, 1.0]; figure.len()];
+    figure.orientations[3] = [0.0; 4];
+    assert_eq!(
+        Processor::new(figure.clone()).err(),
+        Some(skel_sim::Refusal::NoCoordinates)
+    );
+    figure.orientations[3] = [f64::NAN, 0.0, 0.0, 1.0];
+    assert!(Processor::new(figure.clone()).is_err());
+    // Not unit, but a rotation: normalised.
+    figure.orientations[3] = [0.0, 0.0, 0.0, 2.0];
+    let sim = Processor::new(figure).unwrap();
+    assert_eq!(sim.initial_pose().frames[3], DQuat::IDENTITY);
+}
