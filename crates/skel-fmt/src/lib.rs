@@ -243,17 +243,11 @@ fn verify_skeleton(input: &str, a: &SkelTree, output: &str) -> Result<(), Format
         let same = a.children(i as NodeId) == b.children(i as NodeId)
             && match (n.kind, m.kind) {
                 (NodeKind::Joint, NodeKind::Joint) => x(n.span) == y(m.span),
-                (
-                    NodeKind::Compound {
-                        head: h, end: f, ..
-                    },
-                    NodeKind::Compound {
-                        head: k, end: g, ..
-                    },
-                ) => h.map(x) == k.map(y) && f.is_some() == g.is_some(),
-                (NodeKind::Limb { close: c, .. }, NodeKind::Limb { close: d, .. }) => {
-                    c.is_some() == d.is_some()
+                (NodeKind::Compound { closed: f, .. }, NodeKind::Compound { closed: g, .. }) => {
+                    let head = |t: &SkelTree| t.compound(i as NodeId).and_then(|c| c.head);
+                    head(a).map(x) == head(b).map(y) && f == g
                 }
+                (NodeKind::Limb { closed: c }, NodeKind::Limb { closed: d }) => c == d,
                 (NodeKind::Decl(d), NodeKind::Decl(e)) => d == e,
                 (NodeKind::Stray(k), NodeKind::Stray(l)) => k == l && x(n.span) == y(m.span),
                 _ => false,

@@ -17,7 +17,9 @@ use crate::align::{self, Align, Pads, Row, Rows};
 use crate::numbers;
 use crate::options::FormatOptions;
 use crate::printer::{classify, CommentIndex, Printer, Sep, SPACE};
-use skel_syntax::tree::{Decl, NodeId, NodeKind, SkelTree, TopItem, WordKind};
+use skel_syntax::tree::{
+    CompoundParts, Decl, LimbParts, NodeId, NodeKind, SkelTree, TopItem, WordKind,
+};
 
 /// Where each construct landed in the output, for range formatting; empty (and the setters
 /// do nothing) when no range is asked for.
@@ -65,7 +67,8 @@ fn measure(text: &str, tree: &SkelTree, index: &CommentIndex) -> Measure {
         let kids_tok: usize = kids.iter().map(|&k| tok[k as usize]).sum::<usize>() + kids.len();
         let kid_breaks = kids.iter().any(|&k| must_break[k as usize]);
         tok[id] = match node.kind {
-            NodeKind::Compound { head, .. } => {
+            NodeKind::Compound { .. } => {
+                let head = tree.compound(id as NodeId).and_then(|c| c.head);
                 let head = head.map_or(0, |h| text[h.range()].chars().count() + 1);
                 5 + head + kids_tok + 4
             }
@@ -331,7 +334,7 @@ fn node(
                         spans,
                     );
                 } else {
-                    let NodeKind::Compound { end, .. } = tree.nodes[node as usize].kind else {
+                    let Some(CompoundParts { end, .. }) = tree.compound(node) else {
                         unreachable!()
                     };
                     let sep = if broken {
@@ -379,11 +382,10 @@ fn node(
                         continue;
                     }
                     // Fill: the next link on this line if it fits, else on a continuation line.
-                    let c = &tree.nodes[child as usize];
                     let fits_flat = !m.must_break[child as usize];
                     let flat = m.flat_width[child as usize];
-                    let first_line = match c.kind {
-                        NodeKind::Compound { head, .. }
+                    let first_line = match tree.compound(child) {
+                        Some(CompoundParts { head, .. })
                             if !(fits_flat && p.indent_cols(base + 1) + flat <= p.width()) =>
                         {
                             6 + head.map_or(0, |h| h.range().len())
@@ -412,7 +414,7 @@ fn node(
                         spans,
                     );
                 } else {
-                    let NodeKind::Limb { close, .. } = tree.nodes[node as usize].kind else {
+                    let Some(LimbParts { close, .. }) = tree.limb(node) else {
                         unreachable!()
                     };
                     if let Some(close) = close {
@@ -467,7 +469,10 @@ fn open(
         _ => p.line_level + 1,
     };
     match node.kind {
-        NodeKind::Compound { begin, head, .. } => {
+        NodeKind::Compound { .. } => {
+            let Some(CompoundParts { begin, head, .. }) = tree.compound(id) else {
+                unreachable!()
+            };
             let at = p.token(
                 begin.start as usize,
                 begin.end as usize,
@@ -495,7 +500,10 @@ fn open(
                 next: 0,
             });
         }
-        NodeKind::Limb { open, .. } => {
+        NodeKind::Limb { .. } => {
+            let Some(LimbParts { open, .. }) = tree.limb(id) else {
+                unreachable!()
+            };
             let at = p.token(
                 open.start as usize,
                 open.end as usize,

@@ -169,8 +169,10 @@ impl Analysis {
                     NodeKind::Joint => {
                         occurrences.push(occurrence(Side::Skeleton, n.span, Role::Placement))
                     }
-                    NodeKind::Compound { head: Some(h), .. } => {
-                        occurrences.push(occurrence(Side::Skeleton, h, Role::Placement))
+                    NodeKind::Compound { head, .. } => {
+                        if let Some(&h) = skel_tree.heads.get(head as usize) {
+                            occurrences.push(occurrence(Side::Skeleton, h, Role::Placement))
+                        }
                     }
                     _ => {}
                 }

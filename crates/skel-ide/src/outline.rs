@@ -88,8 +88,10 @@ pub fn symbols(analysis: &Analysis, side: Side) -> Vec<Symbol> {
     // The end of the construct each joint's name belongs to (a compound, for a head).
     let mut construct_end = hashbrown::HashMap::new();
     for n in &tree.nodes {
-        if let NodeKind::Compound { head: Some(h), .. } = n.kind {
-            construct_end.insert(h.start, n.span.end as usize);
+        if let NodeKind::Compound { head, .. } = n.kind {
+            if let Some(h) = tree.heads.get(head as usize) {
+                construct_end.insert(h.start, n.span.end as usize);
+            }
         }
     }
     let figure = &analysis.checked.figure;

@@ -27,12 +27,25 @@ pub fn build_figure(text: &str, tree: &SkelTree, diagnostics: &mut Vec<Diagnosti
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Scratch {
     decl_axes: Vec<AxisSet>,
+    in_order: Vec<JointId>,
     joint_symbol: Vec<u32>,
     deferred: Vec<JointId>,
+    names: NameScratch,
 }
 
-/// How many keys a batch of symbol-table operations reads ahead (see [`SymbolTable::touch`]).
-const BATCH: usize = 16;
+/// The working memory of a pass over many names in the symbol table's slot order (see
+/// [`SymbolTable::slot_order`]).
+#[derive(Clone, Debug, Default)]
+struct NameScratch {
+    /// The [`names::hash`] of each name.
+    hashes: Vec<u64>,
+    /// The positions of the names, in slot order.
+    order: Vec<u32>,
+    /// The counting sort's buckets.
+    counts: Vec<u32>,
+    /// What the pass found for each name.
+    found: Vec<u32>,
+}
 
 /// [`build_figure`], with working memory from `scratch` (and left there for the next check).
 pub(crate) fn build_figure_with(
@@ -47,12 +60,15 @@ pub(crate) fn build_figure_with(
     let decls = tree.decls.len();
     let mut decl_axes = std::mem::take(&mut scratch.decl_axes);
     decl_axes.clear();
-    decl_axes.reserve(decls);
     let mut joint_symbol = std::mem::take(&mut scratch.joint_symbol);
     joint_symbol.clear();
     joint_symbol.reserve(joints);
     let mut deferred = std::mem::take(&mut scratch.deferred);
     deferred.clear();
+    let mut in_order = std::mem::take(&mut scratch.in_order);
+    in_order.clear();
+    in_order.reserve(decls);
+    let names = std::mem::take(&mut scratch.names);
     let mut checker = Checker {
         text,
         tree,
@@ -61,18 +77,24 @@ pub(crate) fn build_figure_with(
         symbols: SymbolTable::with_capacity(decls),
         joint_of: Vec::with_capacity(decls + joints / 4),
         decl_axes,
+        in_order,
+        late_decls: 0,
         joint_symbol,
         deferred,
+        names,
         next_decl: 0,
     };
     checker.declare_all();
     let mut figure = Figure::with_capacity(joints, joints * 16);
     checker.top_level(&mut figure);
+    checker.late_axes();
     checker.resolve(&mut figure);
     checker.attach_declarations(&mut figure);
     scratch.decl_axes = checker.decl_axes;
+    scratch.in_order = checker.in_order;
     scratch.joint_symbol = checker.joint_symbol;
     scratch.deferred = checker.deferred;
+    scratch.names = checker.names;
     figure
 }
 
@@ -89,12 +111,19 @@ struct Checker<'a, 'd> {
     /// The joint of each symbol (where its name is first placed), [`NO_JOINT`] while
     /// unplaced; [`DUPLICATE`] for a declaration that repeats an earlier one.
     joint_of: Vec<u32>,
-    /// The axes of each declaration, by index in `tree.decls`.
+    /// The axes of each declaration from [`Checker::late_decls`] on, by index in `tree.decls`
+    /// minus `late_decls` (see [`Checker::decl_axes`]).
     decl_axes: Vec<AxisSet>,
+    /// The joint of each declaration before [`Checker::next_decl`]: the one placed in order.
+    in_order: Vec<JointId>,
+    /// The first declaration whose axes are in `decl_axes`: `next_decl` after the walk.
+    late_decls: usize,
     /// The symbol of each placed joint, [`NO_JOINT`] until [`Checker::resolve`] finds it.
     joint_symbol: Vec<u32>,
     /// The joints whose symbol [`Checker::resolve`] finds, in order.
     deferred: Vec<JointId>,
+    /// Working memory of [`Checker::declare_all`] and [`Checker::resolve`].
+    names: NameScratch,
     /// The declaration after the one the last placed joint used: files mostly declare
     /// joints in the order they place them, so it is tried before the hash table.
     next_decl: usize,
@@ -126,39 +155,46 @@ impl<'a> Checker<'a, '_> {
 
     // ---- Declarations ----
 
-    /// Declares every declaration, in order, a batch at a time (see [`SymbolTable::touch`]).
+    /// Declares every declaration: enters the names in the symbol table in its slot order
+    /// (see [`SymbolTable::slot_order`]), then checks each declaration in order.
     fn declare_all(&mut self) {
         let (text, decls) = (self.text, &self.tree.decls[..]);
-        let mut hashes = [0u64; BATCH];
-        for (b, batch) in decls.chunks(BATCH).enumerate() {
-            let mut touched = 0;
-            for (h, decl) in hashes.iter_mut().zip(batch) {
-                *h = names::hash(&text[decl.name.range()]);
-                touched ^= self.symbols.touch(*h);
-            }
-            std::hint::black_box(touched);
-            for (k, decl) in batch.iter().enumerate() {
-                self.declare(b * BATCH + k, decl, hashes[k]);
-            }
+        let name_of = |i: u32| &text[decls[i as usize].name.range()];
+        let NameScratch {
+            hashes,
+            order,
+            counts,
+            found,
+        } = &mut self.names;
+        hashes.clear();
+        hashes.extend(decls.iter().map(|d| names::hash(&text[d.name.range()])));
+        self.symbols.slot_order(hashes, order, counts);
+        // The first declaration of each declaration's name (itself, if it is the first).
+        found.clear();
+        found.resize(decls.len(), 0);
+        for &i in order.iter() {
+            // Names are compared only when their hashes agree: in this order, reading a name
+            // is a cache miss.
+            found[i as usize] = match self
+                .symbols
+                .find_or_insert(hashes[i as usize], i, |s| name_of(s) == name_of(i))
+            {
+                Found::Old(first) => first,
+                Found::New => i,
+            };
+        }
+        for (i, decl) in decls.iter().enumerate() {
+            let first = self.names.found[i];
+            self.declare(decl, (first != i as u32).then_some(first));
         }
     }
 
-    /// Declares `decl`, the `index`th, whose name has the [`names::hash`] `hash`.
-    fn declare(&mut self, index: usize, decl: &Decl, hash: u64) {
+    /// Checks that `decl`'s name was not declared before, by `earlier`. Its axes are checked
+    /// where it is placed, in order ([`Checker::place`]), or else after the walk
+    /// ([`Checker::late_axes`]): a big figure's axes are not stored twice.
+    fn declare(&mut self, decl: &Decl, earlier: Option<u32>) {
         let name = self.text(decl.name);
-        let axes = self.axes(name, self.tree.decl_words(decl));
-        self.decl_axes.push(axes);
-        let (text, decls) = (self.text, &self.tree.decls);
-        // Only declarations have symbols yet.
-        let name_of = |i: u32| &text[decls[i as usize].name.range()];
-        let first = match self
-            .symbols
-            .find_or_insert(hash, index as u32, |i| name_of(i) == name)
-        {
-            Found::Old(first) => Some(first),
-            Found::New => None,
-        };
-        if let Some(first) = first {
+        if let Some(first) = earlier {
             let first_span = self.tree.decls[first as usize].name;
             self.push(
                 Diagnostic::new(
@@ -443,7 +479,8 @@ impl<'a> Checker<'a, '_> {
             };
             let node = *self.tree.node(node_id);
             match node.kind {
-                NodeKind::Compound { head, .. } => {
+                NodeKind::Compound { .. } => {
+                    let head = self.tree.compound(node_id).and_then(|c| c.head);
                     self.flush_top_run(&mut run);
                     if let Some(first) = description {
                         self.push(
@@ -451,7 +488,7 @@ impl<'a> Checker<'a, '_> {
                                 Code::SecondDescription,
                                 "a second top-level description",
                                 Label::new(
-                                    self.opening(node),
+                                    self.opening(node_id),
                                     "a skeleton has one description part",
                                 ),
                             )
@@ -515,10 +552,10 @@ impl<'a> Checker<'a, '_> {
     }
 
     /// `begin` plus the head name: where a compound is labelled.
-    fn opening(&self, node: Node) -> Span {
-        match node.kind {
-            NodeKind::Compound { begin, head, .. } => head.map_or(begin, |h| begin.cover(h)),
-            _ => node.span,
+    fn opening(&self, node: NodeId) -> Span {
+        match self.tree.compound(node) {
+            Some(CompoundParts { begin, head, .. }) => head.map_or(begin, |h| begin.cover(h)),
+            None => self.tree.node(node).span,
         }
     }
 
@@ -712,6 +749,13 @@ impl<'a> Checker<'a, '_> {
             }
             let child = self.tree.children[*next as usize];
             *next += 1;
+            // Nodes are stored children first, so the next sibling of a compound or a limb
+            // is stored after its whole subtree, and this walk visits it only after the
+            // subtree's: it is a cache miss unless it is already on its way.
+            if *next < end {
+                let sibling = self.tree.children[*next as usize];
+                crate::prefetch(&self.tree.nodes[sibling as usize]);
+            }
             let child_node = *self.tree.node(child);
             if !matches!(
                 child_node.kind,
@@ -738,9 +782,9 @@ impl<'a> Checker<'a, '_> {
                         end,
                     });
                 }
-                NodeKind::Limb { close, .. } => {
+                NodeKind::Limb { closed } => {
                     // An unclosed limb already has its diagnostic.
-                    if self.tree.children(child).is_empty() && close.is_some() {
+                    if self.tree.children(child).is_empty() && closed {
                         self.push(
                             Diagnostic::new(Code::EmptyLimb, "empty limb", Label::new(child_node.span, "no joints in this limb"))
                                 .with_help("list the limb's joints from the attachment outwards: `(hip knee ankle)`, or remove it"),
@@ -802,8 +846,7 @@ impl<'a> Checker<'a, '_> {
     /// Places a compound's head (or, when the name is missing, attaches its items to the
     /// enclosing joint) and checks that it has dependents.
     fn place_compound(&mut self, figure: &mut Figure, node_id: NodeId, attach: JointId) -> JointId {
-        let node = *self.tree.node(node_id);
-        let NodeKind::Compound { head, end, .. } = node.kind else {
+        let Some(CompoundParts { head, end, .. }) = self.tree.compound(node_id) else {
             return attach;
         };
         let Some(head) = head else { return attach };
@@ -814,7 +857,7 @@ impl<'a> Checker<'a, '_> {
                 Diagnostic::new(
                     Code::EmptyCompound,
                     format!("compound `{name}` has no dependents"),
-                    Label::new(self.opening(node), "nothing is attached here"),
+                    Label::new(self.opening(node_id), "nothing is attached here"),
                 )
                 .with_help(format!(
                     "list the joints attached at `{name}` before `end`, or write `{name}` alone where it is attached"
@@ -840,7 +883,8 @@ impl<'a> Checker<'a, '_> {
             {
                 self.next_decl = next + 1;
                 self.joint_symbol.push(next as u32);
-                (self.decl_axes[next], Some(decl.name))
+                self.in_order.push(id);
+                (self.axes(name, self.tree.decl_words(decl)), Some(decl.name))
             }
             _ => {
                 self.joint_symbol.push(NO_JOINT);
@@ -852,41 +896,67 @@ impl<'a> Checker<'a, '_> {
         id
     }
 
-    /// Finds the symbols of the joints [`Checker::place`] deferred, a batch at a time (see
-    /// [`SymbolTable::touch`]), gives the declared ones their declarations, and reports every
-    /// joint whose name was placed before.
+    /// Checks the axes of the declarations no joint was placed by in order (all of them
+    /// after the first that is not placed in order), in order.
+    fn late_axes(&mut self) {
+        self.late_decls = self.next_decl;
+        let decls: &'a [Decl] = &self.tree.decls[self.late_decls..];
+        self.decl_axes.reserve(decls.len());
+        for decl in decls {
+            let axes = self.axes(self.text(decl.name), self.tree.decl_words(decl));
+            self.decl_axes.push(axes);
+        }
+    }
+
+    /// The axes of declaration `d`: its in-order joint's, or checked after the walk.
+    fn decl_axes(&self, figure: &Figure, d: usize) -> AxisSet {
+        match d.checked_sub(self.late_decls) {
+            Some(late) => self.decl_axes[late],
+            None => figure.axes[self.in_order[d] as usize],
+        }
+    }
+
+    /// Finds the symbols of the joints [`Checker::place`] deferred, in the symbol table's slot
+    /// order (see [`SymbolTable::slot_order`]); gives the declared ones their declarations,
+    /// and reports every joint whose name was placed before.
     fn resolve(&mut self, figure: &mut Figure) {
         let deferred = std::mem::take(&mut self.deferred);
         self.symbols.reserve(deferred.len());
         let decls = &self.tree.decls[..];
-        let mut hashes = [0u64; BATCH];
-        for batch in deferred.chunks(BATCH) {
-            let mut touched = 0;
-            for (h, &j) in hashes.iter_mut().zip(batch) {
-                *h = names::hash(figure.names.get(j));
-                touched ^= self.symbols.touch(*h);
-            }
-            std::hint::black_box(touched);
-            for (&j, &hash) in batch.iter().zip(&hashes) {
-                let (text, names, joint_of) = (self.text, &figure.names, &self.joint_of);
-                let name = names.get(j);
-                let new = joint_of.len() as u32;
-                let symbol = match self.symbols.find_or_insert(hash, new, |s| {
-                    symbol_name(text, decls, names, joint_of, s) == name
-                }) {
-                    Found::Old(s) => s,
-                    Found::New => {
-                        // Only a deferred joint can have a name no declaration has, and
-                        // these come in order: this is its first placement.
-                        self.joint_of.push(j);
-                        new
-                    }
-                };
-                self.joint_symbol[j as usize] = symbol;
-                if let Some(decl) = decls.get(symbol as usize) {
-                    figure.axes[j as usize] = self.decl_axes[symbol as usize];
-                    figure.declared_at[j as usize] = Some(decl.name);
+        let (text, names) = (self.text, &figure.names);
+        let NameScratch {
+            hashes,
+            order,
+            counts,
+            found,
+        } = &mut self.names;
+        hashes.clear();
+        hashes.extend(deferred.iter().map(|&j| names::hash(names.get(j))));
+        self.symbols.slot_order(hashes, order, counts);
+        found.clear();
+        found.resize(deferred.len(), 0);
+        for &k in order.iter() {
+            let j = deferred[k as usize];
+            let joint_of = &self.joint_of;
+            let new = joint_of.len() as u32;
+            found[k as usize] = match self.symbols.find_or_insert(hashes[k as usize], new, |s| {
+                symbol_name(text, decls, names, joint_of, s) == names.get(j)
+            }) {
+                Found::Old(s) => s,
+                Found::New => {
+                    // Only a deferred joint can have a name no declaration has, and of two
+                    // such joints with one name the first comes first: this is its first
+                    // placement.
+                    self.joint_of.push(j);
+                    new
                 }
+            };
+        }
+        for (&j, &symbol) in deferred.iter().zip(&self.names.found) {
+            self.joint_symbol[j as usize] = symbol;
+            if let Some(decl) = decls.get(symbol as usize) {
+                figure.axes[j as usize] = self.decl_axes(figure, symbol as usize);
+                figure.declared_at[j as usize] = Some(decl.name);
             }
         }
         self.deferred = deferred;
@@ -954,7 +1024,7 @@ impl<'a> Checker<'a, '_> {
             let name = self.text(declared_at);
             figure.unplaced.push(UnplacedJoint {
                 name: name.to_string(),
-                axes: self.decl_axes[d],
+                axes: self.decl_axes(figure, d),
                 declared_at,
             });
             if !report {
@@ -1073,6 +1143,103 @@ mod number_tests {
             let want = case.parse::<f64>().ok();
             let got = parse_number(case);
             assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{case}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod name_tests {
+    use skel_diagnostics::{Code, FileId};
+    use std::collections::HashMap;
+
+    /// Names declared and placed in shuffled orders, some declared twice or thrice, some
+    /// placed twice, some never declared or never placed: the symbol table, filled and read
+    /// in its slot order, must report exactly what a naive first-come table says, and the
+    /// figure must find every name at its first placement.
+    #[test]
+    fn names_in_slot_order_agree_with_a_naive_table() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = |n: usize| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % n as u64) as usize
+        };
+        // More names than the sort has buckets at this table size, so that buckets share.
+        let pool: Vec<String> = (0..3000).map(|i| format!("j{i}")).collect();
+        let mut text = String::new();
+        let mut declared = Vec::new();
+        for _ in 0..2500 {
+            let name = &pool[next(pool.len())];
+            let at = text.len();
+            text.push_str(&format!("{name}: x -10 10;\n"));
+            declared.push((name.clone(), at));
+        }
+        text.push_str("begin body (");
+        let mut placed = Vec::new();
+        for k in 0..2800 {
+            // Mostly in declaration order (the checker's shortcut), the rest anywhere.
+            let name = match declared.get(k) {
+                Some((name, _)) if next(4) != 0 => name.clone(),
+                _ => pool[next(pool.len())].clone(),
+            };
+            text.push(' ');
+            placed.push((name.clone(), text.len()));
+            text.push_str(&name);
+        }
+        text.push_str(" ) end\n");
+
+        let checked = crate::check_skeleton(&text, FileId(0));
+        let reported = |code: Code| -> Vec<(u32, u32)> {
+            let mut pairs: Vec<(u32, u32)> = checked
+                .diagnostics
+                .iter()
+                .filter(|d| d.code == code)
+                .map(|d| (d.primary.span.start, d.secondary[0].span.start))
+                .collect();
+            pairs.sort_unstable();
+            pairs
+        };
+        let naive = |items: &[(String, usize)]| -> Vec<(u32, u32)> {
+            let mut first: HashMap<&str, usize> = HashMap::new();
+            let mut pairs = Vec::new();
+            for (name, at) in items {
+                match first.get(name.as_str()) {
+                    Some(&f) => pairs.push((*at as u32, f as u32)),
+                    None => {
+                        first.insert(name, *at);
+                    }
+                }
+            }
+            pairs.sort_unstable();
+            pairs
+        };
+        let duplicates = naive(&declared);
+        let twice = naive(&placed);
+        assert!(duplicates.len() > 100 && twice.len() > 100);
+        assert_eq!(reported(Code::DuplicateDeclaration), duplicates);
+        assert_eq!(reported(Code::JointPlacedTwice), twice);
+
+        let figure = &checked.figure;
+        let mut first_joint: HashMap<&str, u32> = HashMap::new();
+        for j in 0..figure.len() as u32 {
+            first_joint.entry(figure.name(j)).or_insert(j);
+        }
+        for (name, &j) in &first_joint {
+            assert_eq!(figure.joint(name), Some(j), "{name}");
+            let declared_at = declared.iter().find(|(n, _)| n == name).map(|d| d.1 as u32);
+            assert_eq!(figure.declared_at[j as usize].map(|s| s.start), declared_at);
+        }
+        assert_eq!(figure.joint("j3000"), None);
+        let unplaced = declared
+            .iter()
+            .filter(|(n, _)| !first_joint.contains_key(n.as_str()))
+            .map(|(n, _)| n.as_str())
+            .collect::<std::collections::HashSet<_>>();
+        assert_eq!(figure.unplaced.len(), unplaced.len());
+        for u in &figure.unplaced {
+            assert!(unplaced.contains(u.name.as_str()));
+            assert_eq!(figure.joint(&u.name), None);
         }
     }
 }

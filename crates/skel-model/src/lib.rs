@@ -30,6 +30,22 @@ pub use figure::{
 };
 use skel_diagnostics::{Diagnostic, FileId};
 
+/// Starts moving the cache line of `value` into the cache, without waiting for it: for a
+/// value read a little later at a place in a big array the hardware cannot predict.
+#[inline(always)]
+pub(crate) fn prefetch<T>(value: &T) {
+    // SAFETY: SSE, which `_mm_prefetch` needs, is part of every x86_64 processor; a prefetch
+    // only hints the cache, never faults, and the address is a reference's anyway.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+            (value as *const T).cast(),
+        )
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = value;
+}
+
 /// A figure and everything found wrong with the files it came from, in reading order.
 #[derive(Clone, Debug)]
 pub struct Checked {

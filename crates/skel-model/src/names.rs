@@ -8,9 +8,9 @@ use std::hash::BuildHasher;
 ///
 /// Each slot holds a symbol and 32 bits of its hash, whose top bits are also its home slot,
 /// so that a probe rarely reads a name that is not the one sought and the table grows
-/// without rehashing names. It is hand-made for one reason: [`SymbolTable::touch`], which
-/// lets a caller with a batch of keys start all their (cache-missing) slot reads at once, so
-/// that a big figure's symbols cost one memory latency per batch rather than per name.
+/// without rehashing names. It is hand-made for one reason: [`SymbolTable::slot_order`], which
+/// lets a caller with many keys insert or look them up in the order of their slots, so that a
+/// big figure's lookups make one pass over the table instead of a cache miss each.
 #[derive(Clone, Default)]
 pub(crate) struct SymbolTable {
     /// `0` for an empty slot, else `tag << 32 | (symbol + 1)`.
@@ -64,15 +64,41 @@ impl SymbolTable {
         }
     }
 
-    /// Reads the home slot of `hash`, for a caller about to look up a batch of keys: the
-    /// reads of a batch go to memory together, and the lookups after them find the slots in
-    /// the cache. The value means nothing; the caller folds it into [`std::hint::black_box`]
-    /// so that the read is not optimised away.
-    #[inline]
-    pub(crate) fn touch(&self, hash: u64) -> u64 {
-        match self.slots.get(self.home(Self::tag(hash))) {
-            Some(&slot) => slot,
-            None => 0,
+    /// The positions in `hashes` in the order in which to look them up or insert them so
+    /// that the table is read and written from start to end rather than all over: by home
+    /// slot, roughly (a counting sort on the home's top 16 bits at most, so that a sort of a
+    /// million keys stays in the cache), and in their own order among keys with the same
+    /// home, so that of two equal keys the first is still inserted first. `order` is
+    /// overwritten; `counts` is working memory.
+    ///
+    /// A big table is far bigger than the caches, and each lookup in key order would cost a
+    /// cache and TLB miss: in slot order they cost a pass over the table.
+    pub(crate) fn slot_order(&self, hashes: &[u64], order: &mut Vec<u32>, counts: &mut Vec<u32>) {
+        order.clear();
+        order.resize(hashes.len(), 0);
+        let bits = match self.slots.len() {
+            0 => 0,
+            n => n.trailing_zeros().min(16),
+        };
+        let bucket = |hash: u64| {
+            if bits == 0 {
+                0
+            } else {
+                (Self::tag(hash) >> (32 - bits)) as usize
+            }
+        };
+        counts.clear();
+        counts.resize((1 << bits) + 1, 0);
+        for &h in hashes {
+            counts[bucket(h) + 1] += 1;
+        }
+        for b in 1..counts.len() {
+            counts[b] += counts[b - 1];
+        }
+        for (i, &h) in hashes.iter().enumerate() {
+            let at = &mut counts[bucket(h)];
+            order[*at as usize] = i as u32;
+            *at += 1;
         }
     }
 

@@ -150,6 +150,7 @@ impl<'a> SkelBuilder<'a> {
         tree.children.clear();
         tree.top.clear();
         tree.comments.clear();
+        tree.heads.clear();
         // Generous guesses from the text's length (a typical skeleton has a node per 40
         // bytes, a word per 15): growing a big array by doubling copies it and touches twice
         // the memory, while capacity never used is never touched.
@@ -351,10 +352,17 @@ impl<'a> SkelBuilder<'a> {
             let child_end = self.last_child_end(children);
             child_end.max(head.map_or(r, |h| h.1))
         });
+        let head = match head {
+            Some((hl, hr)) => {
+                let span = self.span(hl, hr);
+                self.tree.heads.push(span);
+                self.tree.heads.len() as u32 - 1
+            }
+            None => NO_HEAD,
+        };
         let kind = NodeKind::Compound {
-            begin: self.span(l, r),
-            head: head.map(|(hl, hr)| self.span(hl, hr)),
-            end: end.map(|(el, er)| self.span(el, er)),
+            head,
+            closed: end.is_some(),
         };
         self.add(kind, self.span(l, last), children)
     }
@@ -403,8 +411,7 @@ impl<'a> SkelBuilder<'a> {
         let children = self.take_children(mark);
         let last = close.map_or_else(|| self.last_child_end(children).max(r), |c| c.1);
         let kind = NodeKind::Limb {
-            open: self.span(l, r),
-            close: close.map(|(cl, cr)| self.span(cl, cr)),
+            closed: close.is_some(),
         };
         self.add(kind, self.span(l, last), children)
     }

@@ -10,6 +10,11 @@ use skel_diagnostics::{FileId, Span};
 /// Index of a [`Node`] in [`SkelTree::nodes`].
 pub type NodeId = u32;
 
+/// The length of `begin`, where a compound's span starts.
+const BEGIN_LEN: u32 = "begin".len() as u32;
+/// The length of `end`, where a closed compound's span ends.
+const END_LEN: u32 = "end".len() as u32;
+
 /// A `.skel` file as parsed: declarations, the description's nodes, comments.
 #[derive(Clone, Debug, Default)]
 pub struct SkelTree {
@@ -26,6 +31,9 @@ pub struct SkelTree {
     pub top: Vec<TopItem>,
     /// Every comment, in source order.
     pub comments: Vec<Comment>,
+    /// The head names of compounds, each a [`NodeKind::Compound`]'s `head`, in the order
+    /// the compounds close.
+    pub heads: Vec<Span>,
 }
 
 impl SkelTree {
@@ -37,6 +45,48 @@ impl SkelTree {
 
     pub fn node(&self, node: NodeId) -> &Node {
         &self.nodes[node as usize]
+    }
+
+    /// The parts of a compound node; `None` for any other node.
+    ///
+    /// `begin` and `end` are fixed words where the compound's span starts and (when it is
+    /// closed) ends, so only the head is stored.
+    pub fn compound(&self, node: NodeId) -> Option<CompoundParts> {
+        let n = &self.nodes[node as usize];
+        let NodeKind::Compound { head, closed } = n.kind else {
+            return None;
+        };
+        Some(CompoundParts {
+            begin: Span {
+                end: n.span.start + BEGIN_LEN,
+                ..n.span
+            },
+            head: self.heads.get(head as usize).copied(),
+            end: closed.then_some(Span {
+                start: n.span.end - END_LEN,
+                ..n.span
+            }),
+        })
+    }
+
+    /// The parentheses of a limb node; `None` for any other node.
+    ///
+    /// A limb's span starts at its `(` and, when it is closed, ends at its `)`.
+    pub fn limb(&self, node: NodeId) -> Option<LimbParts> {
+        let n = &self.nodes[node as usize];
+        let NodeKind::Limb { closed } = n.kind else {
+            return None;
+        };
+        Some(LimbParts {
+            open: Span {
+                end: n.span.start + 1,
+                ..n.span
+            },
+            close: closed.then_some(Span {
+                start: n.span.end - 1,
+                ..n.span
+            }),
+        })
     }
 
     /// The words of a declaration.
@@ -81,6 +131,10 @@ pub enum WordKind {
 }
 
 /// A node of the description part.
+///
+/// 28 bytes (a big figure has more than a node per joint, so their size is much of a parse's
+/// memory): what a compound or a limb adds to its span is derived from it or kept beside the
+/// nodes, and read through [`SkelTree::compound`] and [`SkelTree::limb`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Node {
     pub kind: NodeKind,
@@ -90,23 +144,42 @@ pub struct Node {
     pub children: (u32, u32),
 }
 
+/// [`NodeKind::Compound`]'s `head` when the name after `begin` is missing.
+pub const NO_HEAD: u32 = u32::MAX;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum NodeKind {
     /// A joint name.
     Joint,
-    /// `begin HEAD ... end`. `head` is `None` when the name after `begin` is missing; `end`
-    /// is `None` when the compound is never closed.
-    Compound {
-        begin: Span,
-        head: Option<Span>,
-        end: Option<Span>,
-    },
-    /// `( ... )`. `close` is `None` when the limb is never closed.
-    Limb { open: Span, close: Option<Span> },
+    /// `begin HEAD ... end`, whose parts [`SkelTree::compound`] gives. `head` is the index of
+    /// the head's span in [`SkelTree::heads`], [`NO_HEAD`] when the name after `begin` is
+    /// missing; `closed` is `false` when the compound is never closed.
+    Compound { head: u32, closed: bool },
+    /// `( ... )`, whose parentheses [`SkelTree::limb`] gives. `closed` is `false` when the
+    /// limb is never closed.
+    Limb { closed: bool },
     /// A declaration where only description items belong (index into [`SkelTree::decls`]).
     Decl(u32),
     /// A token that belongs nowhere here; the checker reports it.
     Stray(StrayKind),
+}
+
+/// The parts of a compound, `begin HEAD ... end` (see [`SkelTree::compound`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CompoundParts {
+    pub begin: Span,
+    /// `None` when the name after `begin` is missing.
+    pub head: Option<Span>,
+    /// `None` when the compound is never closed.
+    pub end: Option<Span>,
+}
+
+/// The parentheses of a limb, `( ... )` (see [`SkelTree::limb`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LimbParts {
+    pub open: Span,
+    /// `None` when the limb is never closed.
+    pub close: Option<Span>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -11,7 +11,7 @@ use proptest::prelude::*;
 use proptest::sample::Index;
 use skel_diagnostics::{Diagnostic, FileId, Span};
 use skel_syntax::lexer::{Lexer, Tok};
-use skel_syntax::tree::NodeKind;
+use skel_syntax::tree::{CompoundParts, LimbParts, NodeKind, NO_HEAD};
 use skel_syntax::{decode, parse_coords, parse_skeleton, ParsedCoords, ParsedSkeleton};
 use std::time::Duration;
 
@@ -78,6 +78,14 @@ fn bounded<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send + 'static
 }
 
 // ---- Invariants ----
+
+/// That a (checked) span covers exactly `word`.
+fn check_text(text: &str, span: Span, word: &str) -> Result<(), String> {
+    match &text[span.range()] {
+        t if t == word => Ok(()),
+        t => Err(format!("a `{word}` span {span:?} covers {t:?}")),
+    }
+}
 
 fn check_span(text: &str, span: Span, what: &str) -> Result<(), String> {
     let (start, end) = (span.start as usize, span.end as usize);
@@ -168,19 +176,32 @@ fn check_skeleton_tree(text: &str, parsed: &ParsedSkeleton) -> Result<(), String
             }
         }
         match node.kind {
-            NodeKind::Compound { begin, head, end } => {
+            NodeKind::Compound { head, .. } => {
+                if head != NO_HEAD && head as usize >= tree.heads.len() {
+                    return Err(format!("node {id}: no compound head {head}"));
+                }
+                let Some(CompoundParts { begin, head, end }) = tree.compound(id as u32) else {
+                    return Err(format!("node {id}: a compound without parts"));
+                };
                 check_span(text, begin, "`begin`")?;
+                check_text(text, begin, "begin")?;
                 if let Some(h) = head {
                     check_span(text, h, "compound head")?;
                 }
                 if let Some(e) = end {
                     check_span(text, e, "`end`")?;
+                    check_text(text, e, "end")?;
                 }
             }
-            NodeKind::Limb { open, close } => {
+            NodeKind::Limb { .. } => {
+                let Some(LimbParts { open, close }) = tree.limb(id as u32) else {
+                    return Err(format!("node {id}: a limb without parentheses"));
+                };
                 check_span(text, open, "`(`")?;
+                check_text(text, open, "(")?;
                 if let Some(c) = close {
                     check_span(text, c, "`)`")?;
+                    check_text(text, c, ")")?;
                 }
             }
             NodeKind::Decl(d) if d as usize >= tree.decls.len() => {
