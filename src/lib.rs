@@ -6,6 +6,7 @@ pub mod check;
 pub mod export;
 pub mod files;
 pub mod fmt;
+pub mod import;
 pub mod play;
 pub mod render;
 pub mod repl;

@@ -21,6 +21,10 @@ pub struct WalkCommand {
     pub fps: f64,
     /// Frames in all (stretches the walk's timing to fit), as the paper's 88.
     pub frames: Option<u32>,
+    /// Degrees to turn each step, + to the left.
+    pub turn: Option<f64>,
+    /// A point to walk to: (to the left, ahead) of the start, in the figure's units.
+    pub to: Option<(f64, f64)>,
     pub player: Option<PathBuf>,
     pub trace: Option<PathBuf>,
     pub strict: bool,
@@ -35,6 +39,12 @@ pub fn script(command: &WalkCommand, program: &str) -> String {
     }
     if let Some(v) = command.cadence {
         s.push_str(&format!(" cadence {v}"));
+    }
+    if let Some(v) = command.turn {
+        s.push_str(&format!(" turn {v}"));
+    }
+    if let Some((x, z)) = command.to {
+        s.push_str(&format!(" to_x {x} to_z {z}"));
     }
     if let Some(n) = command.frames {
         s.push_str(&format!(" over {n}"));

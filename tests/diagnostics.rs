@@ -9,6 +9,11 @@
 //! slug (`joint-placed-twice.skel`) must report that code, and every code must be reported by
 //! some fixture: a new code without a fixture fails here.
 //!
+//! An `.asf` or `.bvh` file is imported (`skel_import`, as `skelsim import` does), an `.asf`
+//! with the `.amc` of the same name if there is one; an `.amc` of its own is imported with
+//! `clean-small.asf`. Imports run with a limit of [`IMPORT_JOINT_FRAMES`] joint-frames, so
+//! that the limit has a small fixture.
+//!
 //! To add a fixture, drop the files in the folder and run
 //! `INSTA_UPDATE=always cargo test --test diagnostics`, then read the new snapshot.
 
@@ -34,13 +39,27 @@ const UNTESTABLE: &[Code] = &[
 const FULL_SNAPSHOT_LIMIT: usize = 30;
 const SUMMARY_KEEP: usize = 3;
 
-/// A fixture: a skeleton's bytes and, if it has one, its coordinate file's and a script's.
+/// A fixture: a skeleton's bytes and, if it has one, its coordinate file's and a script's;
+/// or a motion-capture file to import.
 struct Fixture {
     name: String,
     skel: Vec<u8>,
     coords: Option<Vec<u8>>,
     moves: Option<Vec<u8>>,
+    import: Option<ImportFixture>,
 }
+
+/// A motion-capture fixture: `(file name, bytes)` of the skeleton and of its motion.
+struct ImportFixture {
+    source: (String, Vec<u8>),
+    amc: Option<(String, Vec<u8>)>,
+}
+
+/// The most joint-frames an imported fixture may have (`ImportOptions::max_joint_frames`).
+const IMPORT_JOINT_FRAMES: usize = 1000;
+
+/// The skeleton an `.amc` fixture of its own is imported with.
+const SMALL_ASF: &str = "clean-small.asf";
 
 const HUMAN_SKEL: &str = include_str!("../skeletons/human.skel");
 const HUMAN_COORDS: &str = include_str!("../skeletons/human.coords");
@@ -53,6 +72,7 @@ fn inline_fixtures() -> Vec<Fixture> {
         skel: b"/* Gr\xf6\xdfe: 1.75 m */\nl_knee: x 0 150;\n\nbegin body\n  (l_hip l_knee l_ankle)\nend\n".to_vec(),
         coords: None,
         moves: None,
+        import: None,
     }]
 }
 
@@ -65,7 +85,10 @@ fn fixtures() -> Vec<Fixture> {
     for path in &paths {
         let ext = path.extension().and_then(|e| e.to_str());
         assert!(
-            matches!(ext, Some("skel" | "coords" | "moves")),
+            matches!(
+                ext,
+                Some("skel" | "coords" | "moves" | "asf" | "amc" | "bvh")
+            ),
             "unexpected file in the fixtures: {}",
             path.display()
         );
@@ -92,9 +115,39 @@ fn fixtures() -> Vec<Fixture> {
                 moves: moves_path
                     .is_file()
                     .then(|| std::fs::read(&moves_path).expect("a fixture's script")),
+                import: None,
             }
         })
         .collect();
+    let file = |path: &Path| {
+        (
+            path.file_name().unwrap().to_string_lossy().into_owned(),
+            std::fs::read(path).expect("a fixture"),
+        )
+    };
+    for path in &paths {
+        let ext = path.extension().and_then(|e| e.to_str());
+        let import = match ext {
+            Some("asf" | "bvh") => ImportFixture {
+                source: file(path),
+                amc: Some(path.with_extension("amc"))
+                    .filter(|amc| ext == Some("asf") && amc.is_file())
+                    .map(|amc| file(&amc)),
+            },
+            Some("amc") if !path.with_extension("asf").is_file() => ImportFixture {
+                source: file(&Path::new(FIXTURES).join(SMALL_ASF)),
+                amc: Some(file(path)),
+            },
+            _ => continue,
+        };
+        out.push(Fixture {
+            name: stem(path),
+            skel: Vec::new(),
+            coords: None,
+            moves: None,
+            import: Some(import),
+        });
+    }
     // Scripts of their own run on the bundled human.
     out.extend(
         paths
@@ -106,6 +159,7 @@ fn fixtures() -> Vec<Fixture> {
                 skel: HUMAN_SKEL.as_bytes().to_vec(),
                 coords: Some(HUMAN_COORDS.as_bytes().to_vec()),
                 moves: Some(std::fs::read(path).expect("a fixture's script")),
+                import: None,
             }),
     );
     out.extend(inline_fixtures());
@@ -120,7 +174,59 @@ fn stem(path: &Path) -> String {
         .to_string()
 }
 
+/// Imports a motion-capture fixture as `skelsim import` does: the sources decoded with the
+/// shared decoder, the written texts registered for diagnostics about them.
+fn import(fixture: &ImportFixture) -> (Checked, SourceMap) {
+    let mut map = SourceMap::new();
+    let mut diagnostics = Vec::new();
+    let mut add = |map: &mut SourceMap, (name, bytes): &(String, Vec<u8>)| {
+        let id = map.next_id();
+        let (text, found) = skel_syntax::decode(bytes, id);
+        diagnostics.extend(found);
+        map.add(name.clone(), text.into_owned())
+    };
+    let source = add(&mut map, &fixture.source);
+    let amc = fixture.amc.as_ref().map(|a| add(&mut map, a));
+    let options = skel_import::ImportOptions {
+        max_joint_frames: IMPORT_JOINT_FRAMES,
+        skel_file: skel_diagnostics::FileId(map.next_id().0),
+        coords_file: skel_diagnostics::FileId(map.next_id().0 + 1),
+        ..skel_import::ImportOptions::default()
+    };
+    let name = fixture
+        .source
+        .0
+        .rsplit_once('.')
+        .map_or("", |(stem, _)| stem)
+        .to_string();
+    let input = skel_import::Input::new(map.text(source), source);
+    let imported = if fixture.source.0.ends_with(".bvh") {
+        skel_import::import_bvh(input, &name, &options)
+    } else {
+        skel_import::import_asf(
+            input,
+            amc.map(|a| skel_import::Input::new(map.text(a), a)),
+            &name,
+            &options,
+        )
+    };
+    map.add(format!("{name}.skel"), imported.skel_text.clone());
+    map.add(format!("{name}.coords"), imported.coords_text.clone());
+    diagnostics.extend(imported.diagnostics);
+    skel_diagnostics::sort_diagnostics(&mut diagnostics);
+    (
+        Checked {
+            figure: imported.figure,
+            diagnostics,
+        },
+        map,
+    )
+}
+
 fn check(fixture: &Fixture) -> (Checked, SourceMap) {
+    if let Some(imported) = &fixture.import {
+        return import(imported);
+    }
     let mut map = SourceMap::new();
     let (skel_name, coords_name) =
         if fixture.moves.is_some() && fixture.skel == HUMAN_SKEL.as_bytes() {
@@ -211,12 +317,21 @@ fn fixtures_match_their_snapshots() {
         let (checked, map) = check(&fixture);
         let mut settings = insta::Settings::clone_current();
         settings.set_omit_expression(true);
-        settings.set_description(match fixture.moves {
-            Some(_) => format!(
+        settings.set_description(match (&fixture.import, &fixture.moves) {
+            (Some(import), _) => format!(
+                "tests/fixtures/diagnostics/{}{}, imported",
+                import.source.0,
+                import
+                    .amc
+                    .as_ref()
+                    .map(|a| format!(" with {}", a.0))
+                    .unwrap_or_default()
+            ),
+            (None, Some(_)) => format!(
                 "tests/fixtures/diagnostics/{}.moves, checked and run",
                 fixture.name
             ),
-            None => format!(
+            (None, None) => format!(
                 "tests/fixtures/diagnostics/{}.skel{}",
                 fixture.name,
                 if fixture.coords.is_some() {
@@ -261,7 +376,7 @@ fn every_code_is_exercised_by_some_fixture() {
         }
         match by_name.get(code.slug()) {
             None => missing.push(format!(
-                "{}: no fixture `{}.skel` or `.moves` in tests/fixtures/diagnostics",
+                "{}: no fixture `{}.skel`, `.moves`, `.asf`, `.amc` or `.bvh` in tests/fixtures/diagnostics",
                 code.as_str(),
                 code.slug()
             )),
@@ -290,6 +405,9 @@ fn correct_fixtures_are_clean() {
         "high-to-low-range",
         "unconstrained-range",
         "zero-length-from-body-not-warned",
+        "clean-small",
+        "clean-bvh-leg",
+        "comments-before-version",
     ];
     for fixture in fixtures()
         .into_iter()

@@ -314,3 +314,57 @@ fn the_bundled_scripts_run_clean() {
     }
     assert!(scripts >= 2, "only {scripts} scripts in skeletons/");
 }
+
+#[test]
+fn walk_turns_and_walks_to_a_target_strictly() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        &["--turn", "-5"][..],
+        &["--to", "-1.2", "3.5"][..],
+        &["--turn", "5", "--frames", "88"][..],
+    ] {
+        let out = dir.path().join("walk.json");
+        skelsim()
+            .args(["walk", "human", "--strict", "-o"])
+            .arg(&out)
+            .args(args)
+            .assert()
+            .success();
+        let frames = read_frames(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        let last = frames.frames.last().unwrap();
+        let pelvis = frames
+            .joints
+            .iter()
+            .position(|j| j.name == "pelvis")
+            .unwrap();
+        let x = last.positions[pelvis][0];
+        // Right (-x) for a negative turn or target, left for a positive one.
+        let right = args[1].starts_with('-');
+        assert!(
+            if right { x < -1.0 } else { x > 1.0 },
+            "{args:?}: pelvis ends at x {x}"
+        );
+    }
+}
+
+#[test]
+fn walk_the_dragon_strictly_and_refuse_a_sharp_turn() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("dragon.json");
+    skelsim()
+        .args(["walk", "dragon", "--strict", "--steps", "4", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    assert!(out.exists());
+    let assert = skelsim()
+        .args(["walk", "human", "--turn", "25", "-o"])
+        .arg(dir.path().join("sharp.json"))
+        .assert()
+        .code(1);
+    let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
+    assert!(
+        stderr.contains("`turn` of `walk` is a number from -10 to 10"),
+        "{stderr}"
+    );
+}

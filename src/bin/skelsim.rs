@@ -208,6 +208,13 @@ enum Command {
         /// Fit the walk into this many frames (the paper's sequence has 88).
         #[arg(long, value_name = "N")]
         frames: Option<u32>,
+        /// Turn this many degrees each step, + to the left (a gentle curve; at most 10).
+        #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+        turn: Option<f64>,
+        /// Walk to this point on the ground along an arc: X to the figure's left and Z ahead
+        /// of where it starts (sets the steps, the stride and the turn).
+        #[arg(long, num_args = 2, value_names = ["X", "Z"], allow_hyphen_values = true)]
+        to: Option<Vec<f64>>,
         /// Also write the player page (skelsim play) here.
         #[arg(long, value_name = "FILE.html")]
         player: Option<PathBuf>,
@@ -239,6 +246,37 @@ enum Command {
         /// desktop.
         #[arg(long, value_name = "WHEN", default_value = "auto")]
         open_browser: OpenBrowserArg,
+    },
+    /// Import a motion-capture skeleton: Acclaim .asf (with its .amc motion) or .bvh.
+    ///
+    /// Writes DIR/NAME.skel, DIR/NAME.coords and, with motion, DIR/NAME.frames.json
+    /// (skel-frames v1); NAME is the input's stem. Nothing is written if the sources have
+    /// errors. The mapping is docs/interchange.md.
+    /// Exit status: 0 written, 1 errors in the sources, 2 usage or I/O problems.
+    Import {
+        /// The skeleton: an .asf or a .bvh file.
+        input: PathBuf,
+        /// The .asf's motion (.amc).
+        #[arg(long, value_name = "FILE.amc")]
+        motion: Option<PathBuf>,
+        /// The folder to write into (made if missing).
+        #[arg(short, long, value_name = "DIR")]
+        output: PathBuf,
+        /// The figure's name (by default the input's stem).
+        #[arg(long)]
+        name: Option<String>,
+        /// Multiply every length by this (CMU's ASF units to metres: 0.056444).
+        #[arg(long, default_value_t = 1.0)]
+        scale: f64,
+        /// Frames per second recorded for AMC motion (a .bvh has its own).
+        #[arg(long, default_value_t = 120.0, value_parser = parse_fps)]
+        fps: f64,
+        /// How to print diagnostics.
+        #[arg(long, value_name = "FORMAT", default_value = "human")]
+        message_format: MessageFormat,
+        /// When to colour human output.
+        #[arg(long, value_name = "WHEN", default_value = "auto")]
+        color: ColorChoice,
     },
     /// Export a figure, in its initial pose or moved by frames, as BVH or glTF 2.0.
     ///
@@ -572,6 +610,8 @@ fn main() {
             cadence,
             fps,
             frames,
+            turn,
+            to,
             player,
             trace,
             strict,
@@ -586,6 +626,8 @@ fn main() {
                 cadence,
                 fps,
                 frames,
+                turn,
+                to: to.map(|v| (v[0], v[1])),
                 player,
                 trace,
                 strict,
@@ -595,6 +637,30 @@ fn main() {
                 ),
             };
             skel::walk::run(&command, &mut std::io::stderr().lock())
+        }
+        Command::Import {
+            input,
+            motion,
+            output,
+            name,
+            scale,
+            fps,
+            message_format: messages,
+            color,
+        } => {
+            let command = skel::import::ImportCommand {
+                input,
+                motion,
+                output,
+                name,
+                scale,
+                amc_fps: fps,
+                message_format: message_format(
+                    messages,
+                    colour(color, std::io::stderr().is_terminal()),
+                ),
+            };
+            skel::import::run(&command, &mut std::io::stderr().lock())
         }
         Command::Export {
             figure,

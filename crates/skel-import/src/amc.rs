@@ -212,13 +212,15 @@ pub(crate) fn read(text: &str, diags: &mut Diags, asf: &Asf, fps: f64, limit: us
                 Code::WrongValueCount,
                 range,
                 format!(
-                    "`{}` has {} values; its dof{} {}",
+                    "`{}` has {} value{} for {} {}",
                     first.text,
                     values.len(),
-                    if bone == 0 { " (the root's order)" } else { "" },
-                    match chans.len() {
-                        1 => "needs 1".to_string(),
-                        n => format!("need {n}"),
+                    if values.len() == 1 { "" } else { "s" },
+                    chans.len(),
+                    match (bone, chans.len()) {
+                        (0, _) => "channels of the root's `order`",
+                        (_, 1) => "degree of freedom",
+                        _ => "degrees of freedom",
                     }
                 ),
                 label,

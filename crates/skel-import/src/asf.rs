@@ -39,6 +39,9 @@ enum Dof {
     Rotation(Axis),
     Translation(usize),
     Length,
+    /// Unknown or given twice: reported, and kept as a slot so that the limits and the
+    /// motion's values still line up.
+    Skipped,
 }
 
 fn dof(word: &str) -> Option<Dof> {
@@ -360,13 +363,16 @@ pub(crate) fn read(text: &str, diags: &mut Diags, options: &ImportOptions) -> As
                             };
                             let span = diags.span(w.start..w.end());
                             match d {
-                                None => diags.at(
-                                    Code::UnknownChannel,
-                                    w.start..w.end(),
-                                    format!("`{}` is not a root channel", w.text),
-                                    "unknown channel",
-                                    "the root's channels are TX TY TZ RX RY RZ",
-                                ),
+                                None => {
+                                    diags.at(
+                                        Code::UnknownChannel,
+                                        w.start..w.end(),
+                                        format!("`{}` is not a root channel", w.text),
+                                        "unknown channel",
+                                        "the root's channels are TX TY TZ RX RY RZ",
+                                    );
+                                    root_order.push((Dof::Skipped, span));
+                                }
                                 Some(d) => {
                                     if let Some(&(_, before)) =
                                         root_order.iter().find(|(e, _)| *e == d)
@@ -380,6 +386,7 @@ pub(crate) fn read(text: &str, diags: &mut Diags, options: &ImportOptions) -> As
                                             .with_secondary(before, "first here")
                                             .with_help("list each channel once"),
                                         );
+                                        root_order.push((Dof::Skipped, span));
                                     } else {
                                         root_order.push((d, span));
                                     }
@@ -550,13 +557,16 @@ pub(crate) fn read(text: &str, diags: &mut Diags, options: &ImportOptions) -> As
                         for w in rest {
                             let span = diags.span(w.start..w.end());
                             match dof(w.text) {
-                                None => diags.at(
-                                    Code::UnknownChannel,
-                                    w.start..w.end(),
-                                    format!("`{}` is not a degree of freedom", w.text),
-                                    "unknown dof",
-                                    "the degrees of freedom are rx, ry, rz, tx, ty, tz and l",
-                                ),
+                                None => {
+                                    diags.at(
+                                        Code::UnknownChannel,
+                                        w.start..w.end(),
+                                        format!("`{}` is not a degree of freedom", w.text),
+                                        "unknown dof",
+                                        "the degrees of freedom are rx, ry, rz, tx, ty, tz and l",
+                                    );
+                                    bone.dofs.push((Dof::Skipped, span));
+                                }
                                 Some(d) => {
                                     if let Some(&(_, before)) =
                                         bone.dofs.iter().find(|(e, _)| *e == d)
@@ -570,6 +580,7 @@ pub(crate) fn read(text: &str, diags: &mut Diags, options: &ImportOptions) -> As
                                             .with_secondary(before, "first here")
                                             .with_help("list each degree of freedom once"),
                                         );
+                                        bone.dofs.push((Dof::Skipped, span));
                                     } else {
                                         bone.dofs.push((d, span));
                                     }
@@ -892,8 +903,9 @@ pub(crate) fn read(text: &str, diags: &mut Diags, options: &ImportOptions) -> As
             stack.extend(children[b].iter().rev().map(|&c| (c, j, end)));
         }
     }
+    let has_hierarchy = seen_sections.contains_key(":hierarchy");
     for (b, bone) in bones.iter().enumerate() {
-        if joint_of_bone[b].is_some() || !usable[b] {
+        if joint_of_bone[b].is_some() || !usable[b] || !has_hierarchy {
             continue;
         }
         let Some((name, span)) = &bone.name else {
@@ -921,7 +933,7 @@ pub(crate) fn read(text: &str, diags: &mut Diags, options: &ImportOptions) -> As
             );
         }
     }
-    if joints.len() == 1 {
+    if joints.len() == 1 && has_hierarchy {
         let span = seen_sections.get(":hierarchy").copied().unwrap_or_default();
         diags.at(
             Code::MissingSection,
@@ -967,7 +979,7 @@ pub(crate) fn read(text: &str, diags: &mut Diags, options: &ImportOptions) -> As
                     }
                 }
                 Dof::Translation(i) => Chan::Translation(*i),
-                Dof::Length => Chan::Ignored,
+                Dof::Length | Dof::Skipped => Chan::Ignored,
             })
             .collect(),
     );
@@ -1039,6 +1051,7 @@ pub(crate) fn read(text: &str, diags: &mut Diags, options: &ImportOptions) -> As
                         range: AngleRange::from_bounds(low, high),
                     });
                 }
+                Dof::Skipped => chans.push(Chan::Ignored),
                 Dof::Translation(_) | Dof::Length => {
                     diags.at(
                         Code::IgnoredChannel,

@@ -22,6 +22,9 @@ use skel_model::{AngleRange, Axis};
 enum Channel {
     Position(usize),
     Rotation(Axis),
+    /// Unknown or given twice: reported, and kept as a slot so that the motion's values
+    /// still line up.
+    Skipped,
 }
 
 fn channel(word: &str) -> Option<Channel> {
@@ -89,6 +92,9 @@ pub(crate) fn read(
     let mut stack: Vec<usize> = Vec::new();
     let mut i = 0;
     let mut root_done = false;
+    // After a `CHANNELS` count that disagrees with its names, which the frames follow is
+    // unknown: their value counts are not reported line by line.
+    let mut counts_disagree = false;
     match tokens.first() {
         Some(w) if w.text == "HIERARCHY" => i = 1,
         Some(w) => diags.at(
@@ -383,6 +389,7 @@ pub(crate) fn read(
                 }
                 if let (Some(n), Some(cw)) = (declared, count_word) {
                     if n != names.len() {
+                        counts_disagree = true;
                         let mut d = Diagnostic::new(
                             Code::ChannelCountMismatch,
                             format!(
@@ -404,15 +411,20 @@ pub(crate) fn read(
                 for t in names {
                     let span = diags.span(t.start..t.end());
                     match channel(t.text) {
-                        None => diags.at(
-                            Code::UnknownChannel,
-                            t.start..t.end(),
-                            format!("`{}` is not a BVH channel", t.text),
-                            "unknown channel",
-                            "the channels are Xposition Yposition Zposition Xrotation Yrotation Zrotation",
-                        ),
+                        None => {
+                            diags.at(
+                                Code::UnknownChannel,
+                                t.start..t.end(),
+                                format!("`{}` is not a BVH channel", t.text),
+                                "unknown channel",
+                                "the channels are Xposition Yposition Zposition Xrotation Yrotation Zrotation",
+                            );
+                            joints[j].channels.push((Channel::Skipped, span));
+                        }
                         Some(c) => {
-                            if let Some(&(_, before)) = joints[j].channels.iter().find(|(e, _)| *e == c) {
+                            if let Some(&(_, before)) =
+                                joints[j].channels.iter().find(|(e, _)| *e == c)
+                            {
                                 diags.push(
                                     Diagnostic::new(
                                         Code::DuplicateDof,
@@ -422,6 +434,7 @@ pub(crate) fn read(
                                     .with_secondary(before, "first here")
                                     .with_help("list each channel once"),
                                 );
+                                joints[j].channels.push((Channel::Skipped, span));
                             } else {
                                 joints[j].channels.push((c, span));
                             }
@@ -513,6 +526,7 @@ pub(crate) fn read(
                         high: 180.0,
                     });
                 }
+                Channel::Skipped => chans.push(Chan::Ignored),
                 Channel::Position(i) if j.parent.is_none() => chans.push(Chan::Translation(i)),
                 Channel::Position(_) => {
                     diags.at(
@@ -556,7 +570,16 @@ pub(crate) fn read(
             }
         }
         Some(at) => read_motion(
-            text, diags, all, at, &figure, &chans, rest_body, scale, options,
+            text,
+            diags,
+            all,
+            at,
+            &figure,
+            &chans,
+            rest_body,
+            scale,
+            options,
+            counts_disagree,
         ),
     };
     (figure, motion)
@@ -574,6 +597,7 @@ fn read_motion<'t>(
     rest_body: DVec3,
     scale: f64,
     options: &ImportOptions,
+    counts_disagree: bool,
 ) -> SrcMotion {
     let mut declared: Option<(usize, Span)> = None;
     let mut frame_time: Option<f64> = None;
@@ -669,6 +693,7 @@ fn read_motion<'t>(
                 chans,
                 scale,
                 &mut stopped,
+                counts_disagree,
             );
             continue;
         }
@@ -693,7 +718,17 @@ fn read_motion<'t>(
                 continue;
             }
         }
-        read_frame(diags, m, &mut values, ws, line, chans, scale, &mut stopped);
+        read_frame(
+            diags,
+            m,
+            &mut values,
+            ws,
+            line,
+            chans,
+            scale,
+            &mut stopped,
+            counts_disagree,
+        );
     }
     let Some(m) = motion else {
         let at = text.len();
@@ -752,6 +787,7 @@ fn read_frame<'t>(
     chans: &[Chan],
     scale: f64,
     stopped: &mut bool,
+    counts_disagree: bool,
 ) {
     values.clear();
     values.extend(ws);
@@ -767,7 +803,7 @@ fn read_frame<'t>(
         *stopped = true;
         return;
     }
-    if values.len() != chans.len() {
+    if values.len() != chans.len() && !counts_disagree {
         let (range, label) = if values.len() > chans.len() {
             (
                 values[chans.len()].start..values[values.len() - 1].end(),

@@ -9,6 +9,10 @@ use skel_diagnostics::{Code, Diagnostic, Label, Span};
 use skel_model::AngleRange;
 use std::collections::HashMap;
 
+/// How far past a limit an angle may be before it counts as outside, in degrees: the
+/// movement processor's tolerance for rounding.
+const LIMIT_TOLERANCE: f64 = skel_sim::processor::UNDECLARED_TOLERANCE;
+
 struct Outside {
     count: usize,
     worst: f64,
@@ -69,7 +73,8 @@ impl Motion {
         let base = self.out.angles.len() - self.joints;
         self.out.angles[base + joint][slot] = degrees;
         if let AngleRange::Limited { min, max } = range {
-            if !range.contains(degrees) {
+            // A recorded `9.5e-15` against a bound of 0 is rounding, not motion.
+            if degrees < min - LIMIT_TOLERANCE || degrees > max + LIMIT_TOLERANCE {
                 let excess = if degrees < min {
                     min - degrees
                 } else {

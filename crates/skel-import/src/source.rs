@@ -174,7 +174,7 @@ mod tests {
                 "body_"
             ]
         );
-        assert_eq!(renamed.len(), 4);
+        assert_eq!(renamed.len(), 5);
     }
 
     #[test]

@@ -70,6 +70,11 @@ pub(crate) fn skeleton(
 /// a joint with several dependents is a compound holding one limb per dependent.
 fn description(out: &mut String, figure: &SrcFigure) {
     let n = figure.joints.len();
+    if n == 0 {
+        // Nothing could be read (its diagnostics say why): the empty figure.
+        out.push_str("begin body\nend\n");
+        return;
+    }
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
     for (j, joint) in figure.joints.iter().enumerate() {
         if let Some(p) = joint.parent {

@@ -1,0 +1,208 @@
+//! `skelsim import`: a motion-capture skeleton (Acclaim `.asf` with an optional `.amc`, or
+//! a `.bvh`) written as `DIR/NAME.skel`, `DIR/NAME.coords` and, with motion,
+//! `DIR/NAME.frames.json` (skel-frames v1). The work is `skel-import`'s; this reads the
+//! files, renders the diagnostics and writes the outputs, each atomically, and only when the
+//! sources have no errors.
+
+use crate::exit;
+use crate::files::{read, AtomicFile};
+use skel_diagnostics::Diagnostic;
+use skel_import::{ImportOptions, Imported, Input};
+use skel_report::{Format, SourceMap};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// `skelsim import`'s arguments.
+#[derive(Clone, Debug)]
+pub struct ImportCommand {
+    /// The `.asf` or `.bvh` file.
+    pub input: PathBuf,
+    /// The `.amc` motion of an `.asf`.
+    pub motion: Option<PathBuf>,
+    /// The folder to write into (made if missing).
+    pub output: PathBuf,
+    /// The figure's name: the input's stem unless given.
+    pub name: Option<String>,
+    /// Lengths are multiplied by this.
+    pub scale: f64,
+    /// The frame rate recorded for AMC motion.
+    pub amc_fps: f64,
+    pub message_format: Format,
+}
+
+/// Which format a file is, from its extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Asf,
+    Bvh,
+}
+
+fn kind(path: &Path) -> Option<Kind> {
+    match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+        "asf" => Some(Kind::Asf),
+        "bvh" => Some(Kind::Bvh),
+        _ => None,
+    }
+}
+
+/// Reads a file and decodes it (invalid UTF-8 is reported, E0001, and replaced), adding it
+/// to `map`.
+fn load(
+    map: &mut SourceMap,
+    path: &Path,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Result<skel_diagnostics::FileId, String> {
+    let bytes =
+        read(path).map_err(|e| format!("error[E0901]: cannot read `{}`: {e}", path.display()))?;
+    let file = map.next_id();
+    let (text, decoded) = skel_syntax::decode(&bytes, file);
+    diagnostics.extend(decoded);
+    Ok(map.add(path.display().to_string(), text.into_owned()))
+}
+
+/// Runs `skelsim import`; returns the exit code. Diagnostics and messages go to `err`.
+pub fn run(command: &ImportCommand, err: &mut dyn Write) -> i32 {
+    let Some(kind) = kind(&command.input) else {
+        let _ = writeln!(
+            err,
+            "error: `{}` is neither an .asf nor a .bvh file",
+            command.input.display()
+        );
+        return exit::USAGE_OR_IO;
+    };
+    if kind == Kind::Bvh && command.motion.is_some() {
+        let _ = writeln!(
+            err,
+            "error: --motion is for an .asf's .amc; a .bvh holds its own motion"
+        );
+        return exit::USAGE_OR_IO;
+    }
+    if !(command.scale.is_finite() && command.scale > 0.0) {
+        let _ = writeln!(err, "error: --scale must be a positive number");
+        return exit::USAGE_OR_IO;
+    }
+    let name = command.name.clone().unwrap_or_else(|| {
+        command
+            .input
+            .file_stem()
+            .map_or("figure".to_string(), |s| s.to_string_lossy().into_owned())
+    });
+    let mut map = SourceMap::new();
+    let mut diagnostics = Vec::new();
+    let input = match load(&mut map, &command.input, &mut diagnostics) {
+        Ok(f) => f,
+        Err(message) => {
+            let _ = writeln!(err, "{message}");
+            return exit::USAGE_OR_IO;
+        }
+    };
+    let motion = match &command.motion {
+        None => None,
+        Some(path) => match load(&mut map, path, &mut diagnostics) {
+            Ok(f) => Some(f),
+            Err(message) => {
+                let _ = writeln!(err, "{message}");
+                return exit::USAGE_OR_IO;
+            }
+        },
+    };
+    let dir = &command.output;
+    let skel_path = dir.join(format!("{name}.skel"));
+    let coords_path = dir.join(format!("{name}.coords"));
+    let frames_path = dir.join(format!("{name}.frames.json"));
+    // The written texts get ids of their own, so that a diagnostic about them (an importer
+    // bug) renders with their names.
+    let options = ImportOptions {
+        scale: command.scale,
+        amc_fps: command.amc_fps,
+        skel_file: skel_diagnostics::FileId(map.next_id().0),
+        coords_file: skel_diagnostics::FileId(map.next_id().0 + 1),
+        ..ImportOptions::default()
+    };
+    let imported = {
+        let source = Input::new(map.text(input), input);
+        match kind {
+            Kind::Asf => skel_import::import_asf(
+                source,
+                motion.map(|m| Input::new(map.text(m), m)),
+                &name,
+                &options,
+            ),
+            Kind::Bvh => skel_import::import_bvh(source, &name, &options),
+        }
+    };
+    map.add(skel_path.display().to_string(), imported.skel_text.clone());
+    map.add(
+        coords_path.display().to_string(),
+        imported.coords_text.clone(),
+    );
+    diagnostics.extend(imported.diagnostics.iter().cloned());
+    skel_diagnostics::sort_diagnostics(&mut diagnostics);
+    let _ =
+        err.write_all(skel_report::render(&diagnostics, &map, command.message_format).as_bytes());
+    if diagnostics.iter().any(Diagnostic::is_error) {
+        let _ = writeln!(
+            err,
+            "error: `{}` has errors: nothing was written",
+            command.input.display()
+        );
+        return exit::PROBLEMS;
+    }
+    let frames = imported.frames.as_ref().map(|_| frames_path.as_path());
+    if let Err(e) = write_outputs(&imported, &skel_path, &coords_path, frames) {
+        let _ = writeln!(
+            err,
+            "error[E0901]: cannot write into `{}`: {e}",
+            dir.display()
+        );
+        return exit::USAGE_OR_IO;
+    }
+    if matches!(command.message_format, Format::Human { .. }) {
+        let joints = imported.figure.len();
+        let _ = match &imported.frames {
+            Some(f) => writeln!(
+                err,
+                "wrote {}, {} and {} ({joints} joints, {} frames)",
+                skel_path.display(),
+                coords_path.display(),
+                frames_path.display(),
+                f.frames.len()
+            ),
+            None => writeln!(
+                err,
+                "wrote {} and {} ({joints} joints)",
+                skel_path.display(),
+                coords_path.display()
+            ),
+        };
+    }
+    exit::OK
+}
+
+/// Writes every output to a temporary file first and renames them only when all are written,
+/// so an error leaves none of them changed.
+fn write_outputs(
+    imported: &Imported,
+    skel: &Path,
+    coords: &Path,
+    frames: Option<&Path>,
+) -> std::io::Result<()> {
+    std::fs::create_dir_all(skel.parent().unwrap_or(Path::new(".")))?;
+    let mut files = Vec::new();
+    for (path, text) in [(skel, &imported.skel_text), (coords, &imported.coords_text)] {
+        let mut file = AtomicFile::create(path)?;
+        file.write_all(text.as_bytes())?;
+        files.push(file);
+    }
+    if let (Some(path), Some(f)) = (frames, &imported.frames) {
+        let file = AtomicFile::create(path)?;
+        let mut out = std::io::BufWriter::new(file);
+        serde_json::to_writer(&mut out, f).map_err(std::io::Error::other)?;
+        out.write_all(b"\n")?;
+        files.push(out.into_inner().map_err(|e| e.into_error())?);
+    }
+    for file in files {
+        file.commit(None)?;
+    }
+    Ok(())
+}
