@@ -12,9 +12,9 @@
 //! - **Positions.** `body` has `Xposition Yposition Zposition`, as has a dependent of `body`
 //!   that the motion moves relative to `body` (a pelvis pivoting about a hip: `body` is a
 //!   reference frame, not a bone). Position channels give the joint's position relative to
-//!   its parent, in the parent's axes, and stand for its `OFFSET` (as Blender and three.js
-//!   read them). The `ROOT`'s `OFFSET` is 0 0 0 and its channels hold `body`'s position, as in
-//!   the CMU files: readers that add the channels to the offset and readers that replace it
+//!   its parent, in the parent's axes: they stand for its `OFFSET`, which holds the initial
+//!   one. The `ROOT`'s `OFFSET` is 0 0 0 and its channels hold `body`'s position, as in the
+//!   CMU files: readers that add root channels to the offset and readers that replace it
 //!   then agree. Every other `OFFSET` is the initial offset from the parent.
 //! - **Leaves.** A joint with no dependents is a `JOINT` (it keeps its name and its declared
 //!   axes) closed by an `End Site` at its own position (offset 0 0 0).
