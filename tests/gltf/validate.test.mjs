@@ -7,7 +7,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { copyFileSync, existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -59,7 +59,11 @@ const CASES = [
   ['human-wave', 'human', ['run', 'skeletons/human-wave.moves']],
   ['human-kneebend', 'human', ['run', 'skeletons/human-kneebend.moves']],
   ['dragon-tripod', 'dragon', ['walk', '--steps', '2']],
+  // A figure with initial orientations: CMU subject 11 walking, imported from ASF/AMC.
+  ['cmu-11-walk', join(dir, 'cmu', '11.skel'), ['import']],
 ];
+
+const MOCAP = join(ROOT, '..', 'shared', 'data', 'mocap');
 
 for (const [name, figure, frames] of CASES) {
   for (const ext of ['gltf', 'glb']) {
@@ -70,7 +74,12 @@ for (const [name, figure, frames] of CASES) {
         const json = join(dir, `${name}.json`);
         if (!existsSync(json)) {
           if (frames[0] === 'walk') skelsim('walk', figure, '-o', json, ...frames.slice(1));
-          else skelsim('run', figure, frames[1], '-o', json);
+          else if (frames[0] === 'run') skelsim('run', figure, frames[1], '-o', json);
+          else {
+            skelsim('import', join(MOCAP, '11.asf'), '--motion', join(MOCAP, '11_01.amc'),
+              '--scale', '0.056444', '-o', join(dir, 'cmu'));
+            copyFileSync(join(dir, 'cmu', '11.frames.json'), json);
+          }
         }
         count = JSON.parse(readFileSync(json, 'utf8')).frames.length;
         args.push('--frames', json);
