@@ -400,3 +400,71 @@ fn sinusoidal_bvh_imports_clean_and_matches_an_independent_computation() {
         }
     }
 }
+
+/// sinusoidal.bvh turns one axis at a time and never the root; this figure turns every
+/// joint about three axes in different written orders, the root included, so the order of
+/// composition is what the comparison tests.
+#[test]
+fn bvh_rotation_orders_compose_as_written() {
+    let mut text = String::from(
+        "HIERARCHY\nROOT hips\n{\n\tOFFSET 0.5 1 -0.25\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n\tJOINT spine\n\t{\n\t\tOFFSET 0 0.3 0.05\n\t\tCHANNELS 3 Yrotation Xrotation Zrotation\n\t\tJOINT neck\n\t\t{\n\t\t\tOFFSET 0.02 0.4 0\n\t\t\tCHANNELS 3 Xrotation Zrotation Yrotation\n\t\t\tEnd Site\n\t\t\t{\n\t\t\t\tOFFSET 0 0.2 0.1\n\t\t\t}\n\t\t}\n\t}\n\tJOINT thigh\n\t{\n\t\tOFFSET 0.1 -0.1 0\n\t\tCHANNELS 2 Zrotation Xrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 -0.45 0.02\n\t\t}\n\t}\n}\nMOTION\nFrames: 20\nFrame Time: 0.05\n",
+    );
+    for f in 0..20 {
+        let t = f as f64;
+        let values = [
+            0.1 * t,
+            1.0,
+            -0.05 * t,
+            17.0 + 3.0 * t,
+            -40.0 + 5.0 * t,
+            120.0 - 7.0 * t,
+            33.0 - 2.0 * t,
+            -71.0 + 4.5 * t,
+            15.0 + t,
+            -25.0 + 6.0 * t,
+            80.0 - 9.0 * t,
+            44.0,
+            -60.0 + 8.0 * t,
+            35.0 - 3.0 * t,
+        ];
+        let line: Vec<String> = values.iter().map(|v| format!("{v}")).collect();
+        text.push_str(&line.join(" "));
+        text.push('\n');
+    }
+    let imported = import_bvh(
+        Input::new(&text, FileId(0)),
+        "orders",
+        &ImportOptions::default(),
+    );
+    assert!(
+        imported.diagnostics.is_empty(),
+        "{:#?}",
+        imported.diagnostics
+    );
+    assert_clean(&imported);
+    // Declared in the written order (the formatter aligns the columns).
+    let declarations = imported
+        .skel_text
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(
+        declarations.contains("spine: y -180 180 x -180 180 z -180 180;"),
+        "{}",
+        imported.skel_text
+    );
+    let (joints, values) = read_bvh(&text);
+    let frames = imported.frames.as_ref().expect("frames");
+    let tolerance = 1e-6 * size(&imported);
+    for (f, frame_values) in values.iter().enumerate() {
+        let want = bvh_positions(&joints, frame_values);
+        for (j, w) in want.iter().enumerate() {
+            let got = DVec3::from(frames.frames[f].positions[j]);
+            assert!(
+                got.distance(*w) < tolerance,
+                "frame {f}, {}: {got} against {w}",
+                joints[j].name
+            );
+        }
+    }
+}
