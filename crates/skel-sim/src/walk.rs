@@ -1515,9 +1515,6 @@ pub static TRIPOD: Spec = Spec {
         Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: Default::Number(0.0), help: "step length (0: 0.76 × the leg length)" },
         Param { name: "cadence", kind: ParamKind::Number { min: 0.0, max: 400.0 }, default: Default::Number(0.0), help: "steps per minute (0: from the stride)" },
         Param { name: "fps", kind: ParamKind::Number { min: 1.0, max: 1000.0 }, default: Default::Number(30.0), help: "frames per second" },
-        Param { name: "turn", kind: ParamKind::Number { min: -MAX_TURN, max: MAX_TURN }, default: Default::Number(0.0), help: "degrees to turn each step, + to the left (0: straight ahead)" },
-        Param { name: "to_x", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: Default::Number(0.0), help: "a target to walk to along an arc: how far to the left of the start (figure units; with to_z, sets steps, stride and turn)" },
-        Param { name: "to_z", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: Default::Number(0.0), help: "a target to walk to along an arc: how far ahead of the start (figure units; to_x 0 to_z 0: no target)" },
         Param { name: "legs", kind: ParamKind::Joints(18), default: Default::Joints(DRAGON_LEGS), help: "six legs, hip knee ankle each: the first tripod, then the second" },
     ],
     validate,
@@ -1525,21 +1522,24 @@ pub static TRIPOD: Spec = Spec {
     frames: Some(frames_of),
 };
 
-/// A checked call's value of the parameter `name`.
+/// A checked call's value of the parameter `name`, if its program has one.
+fn arg_of<'a>(call: &'a Call, name: &str) -> Option<&'a crate::motor::Arg> {
+    let i = call.spec.params.iter().position(|p| p.name == name)?;
+    Some(&call.args[i])
+}
+
+/// A checked call's value of the parameter `name`, which its program has.
 fn arg<'a>(call: &'a Call, name: &str) -> &'a crate::motor::Arg {
-    let i = call
-        .spec
-        .params
-        .iter()
-        .position(|p| p.name == name)
-        .expect("a parameter of the spec");
-    &call.args[i]
+    arg_of(call, name).expect("a parameter of the spec")
 }
 
 /// The gait a checked call asks for.
 pub fn gait_of(call: &Call) -> Gait {
     let n = |name: &str| arg(call, name).number();
-    let (x, z) = (n("to_x"), n("to_z"));
+    // `tripod` does not turn (yet): with two supporting legs besides the primary, the
+    // abduction of a turn is not enough to keep them still (docs/walking.md).
+    let turning = |name: &str| arg_of(call, name).map_or(0.0, |a| a.number());
+    let (x, z) = (turning("to_x"), turning("to_z"));
     let mut gait = Gait {
         legs: Vec::new(),
         pelvis: None,
@@ -1550,7 +1550,7 @@ pub fn gait_of(call: &Call) -> Gait {
         cadence: n("cadence"),
         fps: n("fps"),
         frames: (call.frames > 1).then_some(call.frames),
-        turn: n("turn"),
+        turn: turning("turn"),
         target: (x != 0.0 || z != 0.0).then_some((x, z)),
     };
     if call.spec.name == "walk" {

@@ -317,6 +317,26 @@ fn the_dragon_walks_a_tripod_gait() {
     check_tripod("tripod steps 6\n");
 }
 
+/// The tripod does not turn: with two supporting legs besides the primary, the abduction
+/// that keeps a biped's trailing foot still is not enough (measured at 4° a step: slip 1.2%
+/// of the stride, a frame with one foot down). Its call says so before anything runs.
+#[test]
+fn the_tripod_does_not_turn_and_says_so() {
+    let sim = dragon();
+    let (_, diagnostics) = check_moves(
+        "tripod steps 6 turn 4\n",
+        FileId(2),
+        sim.figure(),
+        ScriptOptions::default(),
+    );
+    assert_eq!(diagnostics.len(), 1, "{diagnostics:?}");
+    assert!(
+        diagnostics[0].message.contains("turn"),
+        "{}",
+        diagnostics[0].message
+    );
+}
+
 #[test]
 fn the_dragon_walks_a_tripod_gait_at_a_given_stride() {
     check_tripod("tripod steps 8 stride 0.3\n");
