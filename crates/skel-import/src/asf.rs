@@ -70,6 +70,9 @@ struct Bone {
     limits: Vec<(Option<f64>, Option<f64>, Span)>,
 }
 
+/// A `:hierarchy` line: a parent and its children, each with its span.
+type HierarchyLine = (String, Span, Vec<(String, Span)>);
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Section {
     Preamble,
@@ -190,8 +193,8 @@ pub(crate) fn read(text: &str, diags: &mut Diags, options: &ImportOptions) -> As
     let mut bones: Vec<Bone> = Vec::new();
     let mut current: Option<Bone> = None;
     let mut limit_reader: Option<LimitReader> = None;
-    // Hierarchy: (parent word, children words), in order.
-    let mut hierarchy: Vec<(String, Span, Vec<(String, Span)>)> = Vec::new();
+    // Hierarchy lines: the parent and its children, each with its span, in order.
+    let mut hierarchy: Vec<HierarchyLine> = Vec::new();
     let mut in_hierarchy_block = false;
     let mut hierarchy_closed = false;
 
