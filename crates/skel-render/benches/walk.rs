@@ -1,7 +1,8 @@
 //! The paper's 88-frame walk (`cargo bench -p skel-render --bench walk`): generating it with
 //! the movement processor, rendering it (SVG and PNG at 512×512, and the trace of all its
 //! frames), and the cost of one frame for a crowd of 1 000 walking figures. The paper took
-//! 2–3 s per frame on a VAX 11/780.
+//! 2–3 s per frame on a VAX 11/780. Beyond the paper: the dragon's tripod gait and a
+//! turning walk, generated, per frame.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use skel_diagnostics::FileId;
@@ -14,20 +15,35 @@ use skel_sim::{check_moves, run_program, Op, Pose, Processor, RunOptions, Script
 
 const HUMAN_SKEL: &str = include_str!("../../../skeletons/human.skel");
 const HUMAN_COORDS: &str = include_str!("../../../skeletons/human.coords");
+const DRAGON_SKEL: &str = include_str!("../../../skeletons/dragon.skel");
+const DRAGON_COORDS: &str = include_str!("../../../skeletons/dragon.coords");
+/// The dragon's tripod gait and a gentle curve, as the walk's tests run them.
+const TRIPOD: &str = "tripod steps 6\n";
+const TURN: &str = "walk steps 8 turn 5\n";
 /// 88 frames after frame 0, as the paper's Figure 5.
 const WALK: &str = "walk over 88\n";
 
-fn human() -> Processor {
-    let mut checked = skel_model::check_skeleton(HUMAN_SKEL, FileId(0));
-    skel_model::apply_coords_text(&mut checked, HUMAN_COORDS, FileId(1));
+fn figure(skel: &str, coords: &str) -> Processor {
+    let mut checked = skel_model::check_skeleton(skel, FileId(0));
+    skel_model::apply_coords_text(&mut checked, coords, FileId(1));
     Processor::new(checked.figure).unwrap()
 }
 
+fn human() -> Processor {
+    figure(HUMAN_SKEL, HUMAN_COORDS)
+}
+
 fn walk_frames(sim: &mut Processor) -> Vec<Pose> {
+    let poses = script_frames(sim, WALK);
+    assert_eq!(poses.len(), 89);
+    poses
+}
+
+/// A walking script's frames, strict (nothing shortened).
+fn script_frames(sim: &mut Processor, script: &str) -> Vec<Pose> {
     let (program, diagnostics) =
-        check_moves(WALK, FileId(2), sim.figure(), ScriptOptions::default());
+        check_moves(script, FileId(2), sim.figure(), ScriptOptions::default());
     assert!(diagnostics.is_empty(), "{diagnostics:?}");
-    assert_eq!(program.frames, 89);
     let mut poses: Vec<Pose> = Vec::new();
     let options = RunOptions {
         strict: true,
@@ -119,6 +135,23 @@ fn bench(c: &mut Criterion) {
         })
     });
     crowd_group.finish();
+
+    // Beyond the paper, per frame generated.
+    let mut more = c.benchmark_group("beyond");
+    more.sample_size(10);
+    more.measurement_time(std::time::Duration::from_secs(4));
+    for (name, skel, coords, script) in [
+        ("tripod_dragon", DRAGON_SKEL, DRAGON_COORDS, TRIPOD),
+        ("turn_human", HUMAN_SKEL, HUMAN_COORDS, TURN),
+    ] {
+        let base = figure(skel, coords);
+        let frames = script_frames(&mut base.clone(), script).len() - 1;
+        more.throughput(Throughput::Elements(frames as u64));
+        more.bench_function(name, |b| {
+            b.iter(|| script_frames(&mut base.clone(), script).len())
+        });
+    }
+    more.finish();
 }
 
 criterion_group!(benches, bench);
