@@ -18,13 +18,15 @@
 //! ```
 //! use skel_diagnostics::FileId;
 //! use skel_import::{import_bvh, ImportOptions, Input};
-//! let bvh = "HIERARCHY\nROOT hips\n{\n OFFSET 0 1 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n JOINT knee\n {\n  OFFSET 0 -0.5 0\n  CHANNELS 1 Xrotation\n  End Site\n  {\n   OFFSET 0 -0.5 0\n  }\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.04\n0 1 0 0 0 0 90\n";
+//! let bvh = "HIERARCHY\nROOT hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n JOINT knee\n {\n  OFFSET 0 -0.5 0\n  CHANNELS 1 Xrotation\n  End Site\n  {\n   OFFSET 0 -0.5 0\n  }\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.04\n0 1 0 0 0 0 90\n";
 //! let imported = import_bvh(Input::new(bvh, FileId(0)), "walk", &ImportOptions::default());
 //! assert!(imported.diagnostics.is_empty());
 //! assert!(imported.skel_text.contains("knee: x -180 180;"));
 //! let frames = imported.frames.unwrap();
+//! // The hips at the root's position channels, the knee half a unit below them, bent 90°
+//! // about x: the foot is level with the knee, half a unit along -z.
 //! let foot = frames.frames[0].positions[2];
-//! assert!((foot[1] - 0.5).abs() < 1e-12 && (foot[2] - 0.5).abs() < 1e-12);
+//! assert!((foot[1] - 0.5).abs() < 1e-12 && (foot[2] + 0.5).abs() < 1e-12);
 //! ```
 
 mod amc;
