@@ -18,6 +18,14 @@
 //!    ankle bend so that its own support point stays where it is (a closed-form two-link
 //!    solution in the leg's sagittal plane), a swing leg's so that its foot follows its path.
 //!
+//! A turning walk (`turn`, or a target `to_x`/`to_z`) does the same in each stance foot's
+//! own plane: the whole figure turns rigidly about the vertical through a leaf of that foot
+//! until the foot points along +z (the pivots are about `body`'s x, the global x), and back
+//! after; the trunk turns to the path's heading about the supporting hip; each step's foot
+//! is the straight walk's, carried by a rigid motion of the ground plane (see
+//! `Plan::turn_steps`); a supporting leg that does not carry abducts to keep its foot's
+//! place sideways.
+//!
 //! The figure's own coordinates give every length: leg segments, foot geometry and the
 //! ground height are measured from the initial pose. Gait timing and amplitudes follow
 //! published data (Boulic, Magnenat-Thalmann and Thalmann 1990 for the stride, cycle and

@@ -134,6 +134,56 @@ fn dominant_period(series: &[f64]) -> f64 {
     best.1
 }
 
+/// The gait cycle (frames, from `foot`'s successive touchdowns) and the dominant period of
+/// `joint`'s height over whole cycles.
+fn bob(frames: &[Pose], foot: usize, ground: f64, joint: usize) -> (f64, f64) {
+    let down = touchdowns(frames, foot, ground);
+    assert!(down.len() >= 3, "touchdowns: {down:?}");
+    let (first, last) = (down[0], down[down.len() - 1]);
+    let cycle = (last - first) as f64 / (down.len() - 1) as f64;
+    let heights: Vec<f64> = frames[first..last]
+        .iter()
+        .map(|p| p.positions[joint].y)
+        .collect();
+    (cycle, dominant_period(&heights))
+}
+
+/// The criteria of a straight walk: slip under 1% of the stride, nothing below
+/// `-tolerance`, progress within 5% of steps × stride, the height's period half the cycle,
+/// no joint out of range.
+fn check_criteria(
+    label: &str,
+    frames: usize,
+    m: &Measured,
+    stride: f64,
+    expected: f64,
+    tolerance: f64,
+    (cycle, period): (f64, f64),
+) {
+    eprintln!(
+        "{label}: {frames} frames; slip {:.3e} ({:.4}% of the stride); lowest {:.3e}; progress {:.4} of {expected:.4} ({:.3}%); cycle {cycle:.2} frames, height's period {period:.2} (ratio {:.3}); violations {}",
+        m.slip,
+        100.0 * m.slip / stride,
+        m.lowest,
+        m.progress,
+        100.0 * (m.progress - expected).abs() / expected,
+        cycle / period,
+        m.violations
+    );
+    assert!(m.slip < 0.01 * stride, "slip {}", m.slip);
+    assert!(m.lowest >= -tolerance, "lowest {}", m.lowest);
+    assert!(
+        (m.progress - expected).abs() <= 0.05 * expected,
+        "progress {} of {expected}",
+        m.progress
+    );
+    assert!(
+        (cycle / period - 2.0).abs() < 0.15,
+        "cycle {cycle}, period {period}"
+    );
+    assert_eq!(m.violations, 0);
+}
+
 const HUMAN_FEET: &[&str] = &[
     "l_heel",
     "l_toe",
@@ -153,37 +203,8 @@ fn the_human_walks_eight_steps() {
     let expected = 8.0 * stride;
     let pelvis = id(&sim, "pelvis") as usize;
     // The stride's period from the frames: the left heel's successive touchdowns.
-    let heel = touchdowns(&frames, id(&sim, "l_heel") as usize, 1e-3);
-    assert!(heel.len() >= 3, "left heel touchdowns: {heel:?}");
-    let cycle = (heel[heel.len() - 1] - heel[0]) as f64 / (heel.len() - 1) as f64;
-    let heights: Vec<f64> = frames[heel[0]..heel[heel.len() - 1]]
-        .iter()
-        .map(|p| p.positions[pelvis].y)
-        .collect();
-    let period = dominant_period(&heights);
-    eprintln!(
-        "human: {} frames; slip {:.3e} ({:.4}% of the stride); lowest {:.3e}; progress {:.4} of {expected} ({:.3}%); cycle {cycle} frames, pelvis period {period:.2} (ratio {:.3}); violations {}",
-        frames.len(),
-        m.slip,
-        100.0 * m.slip / stride,
-        m.lowest,
-        m.progress,
-        100.0 * (m.progress - expected).abs() / expected,
-        cycle / period,
-        m.violations
-    );
-    assert!(m.slip < 0.01 * stride, "slip {}", m.slip);
-    assert!(m.lowest >= -1e-3, "lowest {}", m.lowest);
-    assert!(
-        (m.progress - expected).abs() <= 0.05 * expected,
-        "progress {}",
-        m.progress
-    );
-    assert!(
-        (cycle / period - 2.0).abs() < 0.15,
-        "cycle {cycle}, pelvis period {period}"
-    );
-    assert_eq!(m.violations, 0);
+    let bob = bob(&frames, id(&sim, "l_heel") as usize, 1e-3, pelvis);
+    check_criteria("human", frames.len(), &m, stride, expected, 1e-3, bob);
 }
 
 #[test]
@@ -273,43 +294,11 @@ fn check_tripod(script: &str) {
         .unwrap();
     // The tripod's counterpart of the pelvis's bob: the body's height has its period at
     // one step (one tripod's support), half the gait cycle, as a biped's pelvis.
-    let claw = feet[0][1];
-    let down = touchdowns(&frames, claw, ground + tolerance);
-    assert!(
-        down.len() >= 3,
-        "touchdowns of the left front foot: {down:?}"
-    );
-    let cycle = (down[down.len() - 1] - down[0]) as f64 / (down.len() - 1) as f64;
-    let heights: Vec<f64> = frames[down[0]..down[down.len() - 1]]
-        .iter()
-        .map(|p| p.positions[0].y)
-        .collect();
-    let period = dominant_period(&heights);
-    eprintln!(
-        "dragon `{}`: {} frames, stride {stride:.3}; slip {:.3e} ({:.4}% of the stride); lowest {:.3e}; progress {:.4} of {expected:.4} ({:.3}%); fewest feet down {fewest}; cycle {cycle} frames, body period {period:.2} (ratio {:.3}); violations {}",
-        script.trim(),
-        frames.len(),
-        m.slip,
-        100.0 * m.slip / stride,
-        m.lowest,
-        m.progress,
-        100.0 * (m.progress - expected).abs() / expected,
-        cycle / period,
-        m.violations
-    );
-    assert!(m.slip < 0.01 * stride, "slip {}", m.slip);
-    assert!(m.lowest >= -tolerance, "lowest {}", m.lowest);
-    assert!(
-        (m.progress - expected).abs() <= 0.05 * expected,
-        "progress {} of {expected}",
-        m.progress
-    );
+    let bob = bob(&frames, feet[0][1], ground + tolerance, 0);
+    let label = format!("dragon `{}`, stride {stride:.3}", script.trim());
+    check_criteria(&label, frames.len(), &m, stride, expected, tolerance, bob);
+    eprintln!("fewest feet down {fewest}");
     assert!(fewest >= 3, "a frame with {fewest} feet down");
-    assert!(
-        (cycle / period - 2.0).abs() < 0.15,
-        "cycle {cycle}, body period {period}"
-    );
-    assert_eq!(m.violations, 0);
 }
 
 #[test]
@@ -322,19 +311,15 @@ fn the_dragon_walks_a_tripod_gait() {
 /// of the stride, a frame with one foot down). Its call says so before anything runs.
 #[test]
 fn the_tripod_does_not_turn_and_says_so() {
-    let sim = dragon();
-    let (_, diagnostics) = check_moves(
-        "tripod steps 6 turn 4\n",
-        FileId(2),
-        sim.figure(),
-        ScriptOptions::default(),
-    );
-    assert_eq!(diagnostics.len(), 1, "{diagnostics:?}");
-    assert!(
-        diagnostics[0].message.contains("turn"),
-        "{}",
-        diagnostics[0].message
-    );
+    let message = refused(&dragon(), "tripod steps 6 turn 4\n");
+    assert!(message.contains("turn"), "{message}");
+}
+
+/// The one diagnostic a script's check gives: it is refused before anything runs.
+fn refused(sim: &Processor, script: &str) -> String {
+    let (_, diagnostics) = check_moves(script, FileId(2), sim.figure(), ScriptOptions::default());
+    assert_eq!(diagnostics.len(), 1, "{script}: {diagnostics:?}");
+    diagnostics[0].message.clone()
 }
 
 #[test]
@@ -347,14 +332,7 @@ fn the_dragon_walks_a_tripod_gait_at_a_given_stride() {
 #[test]
 fn a_tripod_stride_the_wrists_cannot_take_is_refused() {
     let sim = dragon();
-    let (_, diagnostics) = check_moves(
-        "tripod stride 0.9\n",
-        FileId(2),
-        sim.figure(),
-        ScriptOptions::default(),
-    );
-    assert_eq!(diagnostics.len(), 1, "{diagnostics:?}");
-    let message = &diagnostics[0].message;
+    let message = refused(&sim, "tripod stride 0.9\n");
     assert!(message.contains("more than the legs allow"), "{message}");
     assert!(message.contains("longest that fits"), "{message}");
     let stride = planned_stride(&sim, "tripod\n");
@@ -467,14 +445,9 @@ fn a_target_behind_or_a_sharp_turn_is_refused() {
         ("walk to_x 3 to_z -1\n", "off straight ahead"),
         ("walk to_x 3 to_z 1\n", "off straight ahead"),
         ("walk turn 12\n", "turn"),
+        ("walk to_x 1.5 to_z 2\n", "would turn"),
     ] {
-        let (_, diagnostics) =
-            check_moves(script, FileId(2), sim.figure(), ScriptOptions::default());
-        assert_eq!(diagnostics.len(), 1, "{script}: {diagnostics:?}");
-        assert!(
-            diagnostics[0].message.contains(says),
-            "{script}: {}",
-            diagnostics[0].message
-        );
+        let message = refused(&sim, script);
+        assert!(message.contains(says), "{script}: {message}");
     }
 }
