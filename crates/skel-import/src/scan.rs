@@ -123,6 +123,9 @@ pub(crate) enum Number {
 /// (`7.62852e-016`). Words like `inf`, `nan` are recognised so that each gets the right
 /// diagnostic.
 pub(crate) fn number(word: &str) -> Number {
+    if let Some(v) = simple_decimal(word.as_bytes()) {
+        return Number::Finite(v);
+    }
     let first = word.as_bytes().first().copied();
     // `f64::from_str` also takes `infinity` and `nan`; keep those apart from real numbers.
     if !matches!(
@@ -136,6 +139,48 @@ pub(crate) fn number(word: &str) -> Number {
         Ok(v) if v.is_infinite() => Number::Infinite(v),
         _ => Number::Not,
     }
+}
+
+/// Exact powers of ten as doubles (10^22 is the largest that is exact).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// The motion files' usual number, `-12.3456`, read fast: at most 15 digits make an exact
+/// integer mantissa, and one division by an exact power of ten is correctly rounded
+/// (Clinger's fast path), so the result is the same double `str::parse` gives. Anything
+/// else (exponents, more digits, `inf`) is `None`, for the general parser.
+fn simple_decimal(bytes: &[u8]) -> Option<f64> {
+    let (negative, digits) = match bytes.first()? {
+        b'-' => (true, &bytes[1..]),
+        b'+' => (false, &bytes[1..]),
+        _ => (false, bytes),
+    };
+    let mut mantissa: u64 = 0;
+    let mut count = 0;
+    let mut fraction: Option<usize> = None;
+    for &b in digits {
+        match b {
+            b'0'..=b'9' => {
+                mantissa = mantissa * 10 + u64::from(b - b'0');
+                count += 1;
+                if count > 15 {
+                    return None;
+                }
+                if let Some(f) = fraction.as_mut() {
+                    *f += 1;
+                }
+            }
+            b'.' if fraction.is_none() => fraction = Some(0),
+            _ => return None,
+        }
+    }
+    if count == 0 {
+        return None;
+    }
+    let v = mantissa as f64 / POW10[fraction.unwrap_or(0)];
+    Some(if negative { -v } else { v })
 }
 
 #[cfg(test)]
@@ -153,6 +198,52 @@ mod tests {
         assert_eq!(texts, ["(", "-1.5", "2", ")"]);
         assert_eq!(&text[ws[1].start..ws[1].end()], "-1.5");
         assert_eq!(ls[2].text, "last");
+    }
+
+    #[test]
+    fn the_fast_path_reads_the_same_doubles_as_the_standard_parser() {
+        let mut words: Vec<String> = [
+            "0",
+            "-0",
+            "+5",
+            "5.",
+            ".5",
+            "-.5",
+            "12.2047",
+            "-40.3148",
+            "7.12502",
+            "123456789012345",
+            "0.000000000000001",
+            "-8.04084e-014",
+            "1234567890123456",
+            "1.",
+            "-",
+            ".",
+            "",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        // Every split of a run of digits, with a sign or not.
+        let digits = "918273645501928";
+        for len in 1..=digits.len() {
+            for point in 0..=len {
+                let (a, b) = digits[..len].split_at(point);
+                words.push(format!("{a}.{b}"));
+                words.push(format!("-{a}.{b}"));
+            }
+        }
+        for w in &words {
+            let standard = w.parse::<f64>().ok().filter(|v| v.is_finite());
+            match simple_decimal(w.as_bytes()) {
+                Some(v) => assert_eq!(Some(v.to_bits()), standard.map(f64::to_bits), "{w}"),
+                None => assert_eq!(
+                    number(w),
+                    standard.map_or(Number::Not, Number::Finite),
+                    "{w}"
+                ),
+            }
+        }
     }
 
     #[test]
