@@ -39,8 +39,8 @@ pub(crate) struct Scratch {
 struct NameScratch {
     /// The [`names::hash`] of each name.
     hashes: Vec<u64>,
-    /// The positions of the names, in slot order.
-    order: Vec<u32>,
+    /// The positions of the names, with their tags, in slot order.
+    order: Vec<(u32, u32)>,
     /// The counting sort's buckets.
     counts: Vec<u32>,
     /// What the pass found for each name.
@@ -172,12 +172,12 @@ impl<'a> Checker<'a, '_> {
         // The first declaration of each declaration's name (itself, if it is the first).
         found.clear();
         found.resize(decls.len(), 0);
-        for &i in order.iter() {
+        for &(tag, i) in order.iter() {
             // Names are compared only when their hashes agree: in this order, reading a name
             // is a cache miss.
             found[i as usize] = match self
                 .symbols
-                .find_or_insert(hashes[i as usize], i, |s| name_of(s) == name_of(i))
+                .find_or_insert_tag(tag, i, |s| name_of(s) == name_of(i))
             {
                 Found::Old(first) => first,
                 Found::New => i,
@@ -935,11 +935,11 @@ impl<'a> Checker<'a, '_> {
         self.symbols.slot_order(hashes, order, counts);
         found.clear();
         found.resize(deferred.len(), 0);
-        for &k in order.iter() {
+        for &(tag, k) in order.iter() {
             let j = deferred[k as usize];
             let joint_of = &self.joint_of;
             let new = joint_of.len() as u32;
-            found[k as usize] = match self.symbols.find_or_insert(hashes[k as usize], new, |s| {
+            found[k as usize] = match self.symbols.find_or_insert_tag(tag, new, |s| {
                 symbol_name(text, decls, names, joint_of, s) == names.get(j)
             }) {
                 Found::Old(s) => s,

@@ -64,40 +64,49 @@ impl SymbolTable {
         }
     }
 
-    /// The positions in `hashes` in the order in which to look them up or insert them so
+    /// The positions in `hashes`, each with its key's tag (for
+    /// [`SymbolTable::find_or_insert_tag`]), in the order in which to look them up or insert
+    /// them so
     /// that the table is read and written from start to end rather than all over: by home
     /// slot, roughly (a counting sort on the home's top 16 bits at most, so that a sort of a
     /// million keys stays in the cache), and in their own order among keys with the same
     /// home, so that of two equal keys the first is still inserted first. `order` is
-    /// overwritten; `counts` is working memory.
+    /// overwritten; `counts` is working memory. The tags go with the positions so that the
+    /// caller reads them in order too.
     ///
     /// A big table is far bigger than the caches, and each lookup in key order would cost a
     /// cache and TLB miss: in slot order they cost a pass over the table.
-    pub(crate) fn slot_order(&self, hashes: &[u64], order: &mut Vec<u32>, counts: &mut Vec<u32>) {
+    pub(crate) fn slot_order(
+        &self,
+        hashes: &[u64],
+        order: &mut Vec<(u32, u32)>,
+        counts: &mut Vec<u32>,
+    ) {
         order.clear();
-        order.resize(hashes.len(), 0);
+        order.resize(hashes.len(), (0, 0));
         let bits = match self.slots.len() {
             0 => 0,
             n => n.trailing_zeros().min(16),
         };
-        let bucket = |hash: u64| {
+        let bucket = |tag: u32| {
             if bits == 0 {
                 0
             } else {
-                (Self::tag(hash) >> (32 - bits)) as usize
+                (tag >> (32 - bits)) as usize
             }
         };
         counts.clear();
         counts.resize((1 << bits) + 1, 0);
         for &h in hashes {
-            counts[bucket(h) + 1] += 1;
+            counts[bucket(Self::tag(h)) + 1] += 1;
         }
         for b in 1..counts.len() {
             counts[b] += counts[b - 1];
         }
         for (i, &h) in hashes.iter().enumerate() {
-            let at = &mut counts[bucket(h)];
-            order[*at as usize] = i as u32;
+            let tag = Self::tag(h);
+            let at = &mut counts[bucket(tag)];
+            order[*at as usize] = (tag, i as u32);
             *at += 1;
         }
     }
@@ -132,8 +141,18 @@ impl SymbolTable {
         new: u32,
         is: impl Fn(u32) -> bool,
     ) -> Found {
+        self.find_or_insert_tag(Self::tag(hash), new, is)
+    }
+
+    /// [`SymbolTable::find_or_insert`] for a key whose tag [`SymbolTable::slot_order`] gave.
+    #[inline]
+    pub(crate) fn find_or_insert_tag(
+        &mut self,
+        tag: u32,
+        new: u32,
+        is: impl Fn(u32) -> bool,
+    ) -> Found {
         self.reserve(1);
-        let tag = Self::tag(hash);
         let mask = self.slots.len() - 1;
         let mut i = self.home(tag);
         loop {
