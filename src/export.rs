@@ -2,7 +2,7 @@
 //! with a `.bin` beside it) or GLB, through `skel-export` (docs/interchange.md).
 
 use crate::exit;
-use crate::files::AtomicFile;
+use crate::files::write_atomically;
 use skel_export::{ExportError, Motion};
 use skel_report::{Format, SourceMap};
 use std::io::Write;
@@ -121,11 +121,13 @@ pub fn run(command: &ExportCommand, err: &mut dyn Write) -> i32 {
         }
     };
     let written = match format {
-        ExportFormat::Bvh => {
-            write_file(&command.output, skel_export::bvh::write(&motion).as_bytes())
-        }
+        ExportFormat::Bvh => write_atomically(
+            &command.output,
+            skel_export::bvh::write(&motion).as_bytes(),
+            None,
+        ),
         ExportFormat::Glb => match skel_export::gltf::write_glb(&motion) {
-            Ok(bytes) => write_file(&command.output, &bytes),
+            Ok(bytes) => write_atomically(&command.output, &bytes, None),
             Err(e) => return cannot_export(err, &loaded.name, &e),
         },
         ExportFormat::Gltf => {
@@ -136,8 +138,8 @@ pub fn run(command: &ExportCommand, err: &mut dyn Write) -> i32 {
                 .unwrap_or_else(|| "buffer.bin".to_string());
             match skel_export::gltf::write_gltf(&motion, &bin_name) {
                 // The buffer first: a .gltf is never left naming a .bin that is not there.
-                Ok(files) => write_file(&bin, &files.bin)
-                    .and_then(|()| write_file(&command.output, files.json.as_bytes())),
+                Ok(files) => write_atomically(&bin, &files.bin, None)
+                    .and_then(|()| write_atomically(&command.output, files.json.as_bytes(), None)),
                 Err(e) => return cannot_export(err, &loaded.name, &e),
             }
         }
@@ -170,10 +172,4 @@ pub fn run(command: &ExportCommand, err: &mut dyn Write) -> i32 {
 fn cannot_export(err: &mut dyn Write, name: &str, e: &ExportError) -> i32 {
     let _ = writeln!(err, "error: cannot export `{name}`: {e}");
     exit::PROBLEMS
-}
-
-fn write_file(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let mut file = AtomicFile::create(path)?;
-    file.write_all(bytes)?;
-    file.commit(None)
 }

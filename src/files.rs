@@ -135,6 +135,18 @@ impl AtomicFile {
     }
 }
 
+/// Writes `bytes` to `path` through an [`AtomicFile`]: the whole file or nothing.
+pub fn write_atomically(
+    path: &Path,
+    bytes: &[u8],
+    permissions: Option<std::fs::Permissions>,
+) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut file = AtomicFile::create(path)?;
+    file.write_all(bytes)?;
+    file.commit(permissions)
+}
+
 #[cfg(unix)]
 fn default_permissions(_: &Path) -> std::io::Result<std::fs::Permissions> {
     use std::os::unix::fs::PermissionsExt;

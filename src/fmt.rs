@@ -123,9 +123,7 @@ fn collect(paths: &[PathBuf]) -> (Vec<PathBuf>, Vec<String>) {
 /// either the old file or the new one, whole.
 pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
     let permissions = std::fs::metadata(path)?.permissions();
-    let mut file = crate::files::AtomicFile::create(path)?;
-    file.write_all(text.as_bytes())?;
-    file.commit(Some(permissions))
+    crate::files::write_atomically(path, text.as_bytes(), Some(permissions))
 }
 
 struct Outcome {

@@ -3,7 +3,7 @@
 //! HTTP/1.1 responder (std only: GET and HEAD of the page, nothing else).
 
 use crate::exit;
-use crate::files::{read, AtomicFile};
+use crate::files::{read, write_atomically};
 use skel_sim::frames::read_frames;
 use std::io::{Read, Write};
 use std::net::{TcpListener, TcpStream};
@@ -102,7 +102,7 @@ pub fn run(command: &PlayCommand, out: &mut dyn Write, err: &mut dyn Write) -> i
                 return exit::USAGE_OR_IO;
             }
         } else {
-            if let Err(e) = write_atomically(output, page.as_bytes()) {
+            if let Err(e) = write_atomically(output, page.as_bytes(), None) {
                 let _ = writeln!(err, "error: cannot write `{}`: {e}", output.display());
                 return exit::USAGE_OR_IO;
             }
@@ -146,12 +146,6 @@ pub fn run(command: &PlayCommand, out: &mut dyn Write, err: &mut dyn Write) -> i
     open_in_browser(command.open_browser, &url, err);
     serve(listener, Arc::new(page.into_bytes()));
     exit::OK
-}
-
-fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let mut file = AtomicFile::create(path)?;
-    file.write_all(bytes)?;
-    file.commit(None)
 }
 
 /// The page's title: the input's file name without `.json`.

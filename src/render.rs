@@ -2,7 +2,7 @@
 //! APNG: one frame, the trace of a sequence, an animation, every frame, a contact sheet.
 
 use crate::exit;
-use crate::files::{read, AtomicFile};
+use crate::files::{read, write_atomically};
 use skel_render::raster;
 use skel_render::scene::{Layout, Renderer};
 use skel_render::{Style, View};
@@ -110,11 +110,6 @@ fn output_kind(path: &Path) -> Option<&'static str> {
     }
 }
 
-fn write_file(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let mut file = AtomicFile::create(path)?;
-    file.write_all(bytes)?;
-    file.commit(None)
-}
 
 /// Runs `skelsim render`; returns the exit code.
 pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
@@ -164,7 +159,7 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
                         "svg" => skel_render::svg::to_svg(&picture, &title).into_bytes(),
                         _ => raster::png(&picture),
                     };
-                    write_file(&path, &bytes).map_err(|e| format!("{}: {e}", path.display()))
+                    write_atomically(&path, &bytes, None).map_err(|e| format!("{}: {e}", path.display()))
                 },
                 &tick,
             );
@@ -243,7 +238,7 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
                 ))
             }
         };
-        write_file(&command.output, &bytes)
+        write_atomically(&command.output, &bytes, None)
             .map_err(|e| format!("cannot write `{}`: {e}", command.output.display()))?;
         Ok(format!("wrote {}", command.output.display()))
     })();

@@ -437,10 +437,8 @@ impl Session<'_> {
                     text.push_str(entry.text.trim_end());
                     text.push('\n');
                 }
-                let result = AtomicFile::create(Path::new(words[1])).and_then(|mut f| {
-                    f.write_all(text.as_bytes())?;
-                    f.commit(None)
-                });
+                let result =
+                    crate::files::write_atomically(Path::new(words[1]), text.as_bytes(), None);
                 let _ = match result {
                     Ok(()) => writeln!(
                         self.out,

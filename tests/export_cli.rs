@@ -4,31 +4,8 @@
 //! crates/skel-export/tests; their validity by the Khronos validator in tests/gltf
 //! (scripts/test-gltf.sh).
 
-use assert_cmd::Command;
-use std::path::{Path, PathBuf};
-
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
-fn skelsim() -> Command {
-    Command::cargo_bin("skelsim").expect("the skelsim binary")
-}
-
-fn stderr_of(output: &std::process::Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
-
-/// The bundled human's kneebend, run into a frames file in `dir`.
-fn kneebend(dir: &Path) -> PathBuf {
-    let out = dir.join("kneebend.json");
-    skelsim()
-        .args(["run", "human"])
-        .arg(Path::new(ROOT).join("skeletons/human-kneebend.moves"))
-        .arg("-o")
-        .arg(&out)
-        .assert()
-        .success();
-    out
-}
+mod common;
+use common::{kneebend, skelsim, stderr_of};
 
 #[test]
 fn the_initial_pose_as_bvh() {

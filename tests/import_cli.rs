@@ -1,16 +1,13 @@
 //! End-to-end tests of `skelsim import`: the files written (and not written), exit codes,
 //! and diagnostics with the source's file, line and column.
 
-use assert_cmd::Command;
+mod common;
+use common::skelsim;
 use skel_sim::frames::read_frames;
 use std::path::{Path, PathBuf};
 
 const MOCAP: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/mocap");
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/diagnostics");
-
-fn skelsim() -> Command {
-    Command::cargo_bin("skelsim").expect("the skelsim binary")
-}
 
 fn mocap(name: &str) -> PathBuf {
     Path::new(MOCAP).join(name)

@@ -3,34 +3,11 @@
 //! port. The page's behaviour in a browser is tested in headless Chromium by tests/player
 //! (scripts/test-player.sh).
 
-use assert_cmd::Command;
+mod common;
+use common::{kneebend, skelsim, stderr_of};
 use std::io::{BufRead, BufReader, Read, Write};
-use std::path::{Path, PathBuf};
 use std::process::Stdio;
 use std::time::{Duration, Instant};
-
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
-fn skelsim() -> Command {
-    Command::cargo_bin("skelsim").expect("the skelsim binary")
-}
-
-/// The bundled human's kneebend, run into a frames file in `dir`.
-fn kneebend(dir: &Path) -> PathBuf {
-    let out = dir.join("kneebend.json");
-    skelsim()
-        .args(["run", "human"])
-        .arg(Path::new(ROOT).join("skeletons/human-kneebend.moves"))
-        .arg("-o")
-        .arg(&out)
-        .assert()
-        .success();
-    out
-}
-
-fn stderr_of(output: &std::process::Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
 
 #[test]
 fn play_writes_a_self_contained_page_with_the_frames_in_it() {

@@ -1,11 +1,8 @@
 //! End-to-end tests of `skelsim render`: each output checked as the file it claims to be.
 
-use assert_cmd::Command;
+mod common;
+use common::skelsim;
 use std::path::Path;
-
-fn skelsim() -> Command {
-    Command::cargo_bin("skelsim").expect("the skelsim binary")
-}
 
 /// Runs a script on the human into `dir/frames.json`.
 fn frames(dir: &Path, script: &str) -> std::path::PathBuf {

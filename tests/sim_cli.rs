@@ -1,15 +1,12 @@
 //! End-to-end tests of `skelsim run` and `skelsim repl`: exit codes, frames written (and
 //! not written), formats, standard input, the prompt's commands.
 
-use assert_cmd::Command;
+mod common;
+use common::skelsim;
 use skel_sim::frames::read_frames;
 use std::path::Path;
 
 const SKELETONS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/skeletons");
-
-fn skelsim() -> Command {
-    Command::cargo_bin("skelsim").expect("the skelsim binary")
-}
 
 fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
     let path = dir.join(name);
