@@ -1158,6 +1158,12 @@ mod name_tests {
     /// figure must find every name at its first placement.
     #[test]
     fn names_in_slot_order_agree_with_a_naive_table() {
+        // A table small enough to be used in order, and one big enough to be sorted.
+        names_agree_with_a_naive_table(2500);
+        names_agree_with_a_naive_table(40_000);
+    }
+
+    fn names_agree_with_a_naive_table(decls: usize) {
         let mut state = 0x2545_f491_4f6c_dd1du64;
         let mut next = |n: usize| {
             state ^= state << 13;
@@ -1165,11 +1171,11 @@ mod name_tests {
             state ^= state << 17;
             (state % n as u64) as usize
         };
-        // More names than the sort has buckets at this table size, so that buckets share.
-        let pool: Vec<String> = (0..3000).map(|i| format!("j{i}")).collect();
+        // Some names declared twice or more, some never: more names than declarations.
+        let pool: Vec<String> = (0..decls * 6 / 5).map(|i| format!("j{i}")).collect();
         let mut text = String::new();
         let mut declared = Vec::new();
-        for _ in 0..2500 {
+        for _ in 0..decls {
             let name = &pool[next(pool.len())];
             let at = text.len();
             text.push_str(&format!("{name}: x -10 10;\n"));
@@ -1177,7 +1183,7 @@ mod name_tests {
         }
         text.push_str("begin body (");
         let mut placed = Vec::new();
-        for k in 0..2800 {
+        for k in 0..decls * 28 / 25 {
             // Mostly in declaration order (the checker's shortcut), the rest anywhere.
             let name = match declared.get(k) {
                 Some((name, _)) if next(4) != 0 => name.clone(),
@@ -1230,7 +1236,7 @@ mod name_tests {
             let declared_at = declared.iter().find(|(n, _)| n == name).map(|d| d.1 as u32);
             assert_eq!(figure.declared_at[j as usize].map(|s| s.start), declared_at);
         }
-        assert_eq!(figure.joint("j3000"), None);
+        assert_eq!(figure.joint(&format!("j{}", pool.len())), None);
         let unplaced = declared
             .iter()
             .filter(|(n, _)| !first_joint.contains_key(n.as_str()))

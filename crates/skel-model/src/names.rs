@@ -20,6 +20,10 @@ pub(crate) struct SymbolTable {
     shift: u32,
 }
 
+/// The size of table (in slots, 8 bytes each: 1 MiB) from which [`SymbolTable::slot_order`]
+/// sorts.
+const SORTED_FROM: usize = 1 << 17;
+
 /// The result of [`SymbolTable::find_or_insert`].
 pub(crate) enum Found {
     Old(u32),
@@ -75,7 +79,9 @@ impl SymbolTable {
     /// caller reads them in order too.
     ///
     /// A big table is far bigger than the caches, and each lookup in key order would cost a
-    /// cache and TLB miss: in slot order they cost a pass over the table.
+    /// cache and TLB miss: in slot order they cost a pass over the table. A table that fits
+    /// in the cache (under [`SORTED_FROM`] slots) is cheaper to use in the keys' own order,
+    /// which this then gives.
     pub(crate) fn slot_order(
         &self,
         hashes: &[u64],
@@ -83,6 +89,15 @@ impl SymbolTable {
         counts: &mut Vec<u32>,
     ) {
         order.clear();
+        if self.slots.len() < SORTED_FROM {
+            order.extend(
+                hashes
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &h)| (Self::tag(h), i as u32)),
+            );
+            return;
+        }
         order.resize(hashes.len(), (0, 0));
         let bits = match self.slots.len() {
             0 => 0,
@@ -345,6 +360,32 @@ impl NameTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn slot_order_sorts_a_big_table_stably() {
+        let mut hashes: Vec<u64> = (0..300_000u64)
+            .map(|i| hash(&format!("n{}", i % 200_000)))
+            .collect();
+        hashes.push(hashes[7]);
+        let (mut order, mut counts) = (Vec::new(), Vec::new());
+        let small = SymbolTable::with_capacity(10);
+        small.slot_order(&hashes, &mut order, &mut counts);
+        assert!(order.iter().enumerate().all(|(k, &(_, i))| k == i as usize));
+        let table = SymbolTable::with_capacity(hashes.len());
+        assert!(table.slots.len() >= SORTED_FROM);
+        table.slot_order(&hashes, &mut order, &mut counts);
+        let mut seen = vec![false; hashes.len()];
+        for &(tag, i) in &order {
+            assert_eq!(tag, SymbolTable::tag(hashes[i as usize]));
+            assert!(!std::mem::replace(&mut seen[i as usize], true));
+        }
+        assert!(seen.iter().all(|&s| s));
+        // By the home's top 16 bits; in their own order within a bucket.
+        for pair in order.windows(2) {
+            let ((a, i), (b, j)) = (pair[0], pair[1]);
+            assert!(a >> 16 < b >> 16 || (a >> 16 == b >> 16 && i < j));
+        }
+    }
 
     #[test]
     fn first_entry_wins() {
