@@ -10,10 +10,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 
-printf '\n== building skelsim\n'
-cargo build --bin skelsim
-export SKELSIM="${SKELSIM:-${CARGO_TARGET_DIR:-$root/target}/debug/skelsim}"
-case "$SKELSIM" in /*) ;; *) SKELSIM="$root/$SKELSIM" ;; esac
+# shellcheck source=lib/skelsim.sh
+source scripts/lib/skelsim.sh
 
 printf '\n== glTF validation (tests/gltf)\n'
 cd tests/gltf
