@@ -3,8 +3,8 @@
 //! kinematics of the same chain in the same run.
 //!
 //! Figures:
-//! 1. `cmu_31`: a CMU-like humanoid, the 31 bones of CMU subject 11, `root` included (see
-//!    [`cmu_figure`]);
+//! 1. `cmu_11`: CMU subject 11 imported from the shared `11.asf` (30 bones, `body` for the
+//!    root, a leaf at each chain's end: 38 joints, 59 declared angles; see [`cmu_figure`]);
 //! 2. `human_53`: the bundled human, 53 joints.
 //!
 //! Each frame sets every declared angle (eight frames of angles inside every range, taken in
@@ -23,118 +23,28 @@ mod common;
 use common::{figure, unit, HUMAN_COORDS, HUMAN_SKEL};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use glam::{DQuat, DVec3};
+use skel_diagnostics::FileId;
 use skel_model::{AngleRange, Axis, Figure, NO_PARENT};
 use skel_sim::{FkReport, Pose, Processor};
-use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::Duration;
 
-/// One bone of CMU subject 11 (`/work/shared/data/mocap/11.asf`): name, parent (`root` for
-/// the top), direction, length, `axis` angles (XYZ), `dof`.
-type Bone = (
-    &'static str,
-    &'static str,
-    [f64; 3],
-    f64,
-    [f64; 3],
-    &'static str,
-);
-
-/// The bones of 11.asf but `root`, in its hierarchy's pre-order, its numbers rounded.
-#[rustfmt::skip]
-const CMU_BONES: [Bone; 30] = [
-    ("lhipjoint", "root",      [0.638, -0.720, 0.274],  2.561, [0.0, 0.0, 0.0],      ""),
-    ("lfemur",    "lhipjoint", [0.342, -0.940, 0.0],    7.332, [0.0, 0.0, 20.0],     "x y z"),
-    ("ltibia",    "lfemur",    [0.342, -0.940, 0.0],    7.808, [0.0, 0.0, 20.0],     "x"),
-    ("lfoot",     "ltibia",    [0.089, -0.245, 0.965],  1.959, [-90.0, 0.0, 20.0],   "x z"),
-    ("ltoes",     "lfoot",     [0.0, 0.0, 1.0],         0.984, [-90.0, 0.0, 20.0],   "x"),
-    ("rhipjoint", "root",      [-0.611, -0.740, 0.281], 2.492, [0.0, 0.0, 0.0],      ""),
-    ("rfemur",    "rhipjoint", [-0.342, -0.940, 0.0],   7.151, [0.0, 0.0, -20.0],    "x y z"),
-    ("rtibia",    "rfemur",    [-0.342, -0.940, 0.0],   8.063, [0.0, 0.0, -20.0],    "x"),
-    ("rfoot",     "rtibia",    [-0.073, -0.202, 0.977], 2.053, [-90.0, 0.0, -20.0],  "x z"),
-    ("rtoes",     "rfoot",     [0.0, 0.0, 1.0],         1.034, [-90.0, 0.0, -20.0],  "x"),
-    ("lowerback", "root",      [0.002, 0.981, -0.196],  2.104, [0.0, 0.0, 0.0],      "x y z"),
-    ("upperback", "lowerback", [0.009, 1.0, -0.008],    2.122, [0.0, 0.0, 0.0],      "x y z"),
-    ("thorax",    "upperback", [0.005, 0.997, 0.081],   2.208, [0.0, 0.0, 0.0],      "x y z"),
-    ("lowerneck", "thorax",    [-0.065, 0.985, 0.160],  1.786, [0.0, 0.0, 0.0],      "x y z"),
-    ("upperneck", "lowerneck", [0.054, 0.982, -0.183],  1.826, [0.0, 0.0, 0.0],      "x y z"),
-    ("head",      "upperneck", [0.025, 0.997, -0.080],  1.839, [0.0, 0.0, 0.0],      "x y z"),
-    ("lclavicle", "thorax",    [0.937, 0.340, -0.076],  3.524, [0.0, 0.0, 0.0],      "y z"),
-    ("lhumerus",  "lclavicle", [1.0, 0.0, 0.0],         5.673, [180.0, -30.0, -90.0], "x y z"),
-    ("lradius",   "lhumerus",  [1.0, 0.0, 0.0],         3.507, [180.0, -30.0, -90.0], "x"),
-    ("lwrist",    "lradius",   [1.0, 0.0, 0.0],         1.753, [0.0, 90.0, 90.0],    "y"),
-    ("lhand",     "lwrist",    [1.0, 0.0, 0.0],         0.663, [0.0, 90.0, 90.0],    "x z"),
-    ("lfingers",  "lhand",     [1.0, 0.0, 0.0],         0.534, [0.0, 90.0, 90.0],    "x"),
-    ("lthumb",    "lwrist",    [0.707, 0.0, 0.707],     0.767, [-90.0, 45.0, 0.0],   "x z"),
-    ("rclavicle", "thorax",    [-0.937, 0.330, -0.118], 3.660, [0.0, 0.0, 0.0],      "y z"),
-    ("rhumerus",  "rclavicle", [-1.0, 0.0, 0.0],        5.734, [180.0, 30.0, 90.0],  "x y z"),
-    ("rradius",   "rhumerus",  [-1.0, 0.0, 0.0],        3.528, [180.0, 30.0, 90.0],  "x"),
-    ("rwrist",    "rradius",   [-1.0, 0.0, 0.0],        1.764, [0.0, -90.0, -90.0],  "y"),
-    ("rhand",     "rwrist",    [-1.0, 0.0, 0.0],        0.687, [0.0, -90.0, -90.0],  "x z"),
-    ("rfingers",  "rhand",     [-1.0, 0.0, 0.0],        0.554, [0.0, -90.0, -90.0],  "x"),
-    ("rthumb",    "rwrist",    [-0.707, 0.0, 0.707],    0.795, [-90.0, -45.0, 0.0],  "x z"),
-];
-
-/// The CMU-like humanoid the benchmark measures: today a stand-in written from the numbers
-/// of 11.asf (a joint per bone at the bone's end, with the bone's degrees of freedom and
-/// `axis` orientation, and `body` for `root`, with three axes: 31 joints, 59 angles).
-/// **The one place to change** once `skel-import` exists: return the imported figure of
-/// `/work/shared/data/mocap/11.asf` instead, and every case below runs on it unchanged.
+/// CMU subject 11 (`11.asf` of the shared motion-capture samples) as `skelsim import`
+/// writes it: `body` for the root, a joint per bone at the bone's start, a leaf at the end
+/// of each chain, initial orientations from the `axis` lines.
 fn cmu_figure() -> Figure {
-    let mut skel = String::from("body: x -180 180 y -180 180 z -180 180;\n");
-    let mut coords = String::from("body: 0 0 0;\n");
-    let mut ends: Vec<(&str, [f64; 3])> = vec![("root", [0.0; 3])];
-    for (name, parent, direction, length, axis, dof) in CMU_BONES {
-        let start = ends.iter().find(|e| e.0 == parent).expect("parent first").1;
-        let end = [0, 1, 2].map(|k| start[k] + direction[k] * length * 0.45);
-        ends.push((name, end));
-        let _ = write!(skel, "{name}:");
-        for a in dof.split_whitespace() {
-            let _ = write!(skel, " {a} -170 170");
-        }
-        skel.push_str(";\n");
-        let _ = writeln!(
-            coords,
-            "{name}: {:.5} {:.5} {:.5} axis {} {} {} XYZ;",
-            end[0], end[1], end[2], axis[0], axis[1], axis[2]
-        );
-    }
-    // The hierarchy: a chain of single dependents is a limb, a joint with several a compound.
-    fn write_limb(out: &mut String, first: &str) {
-        let children =
-            |p: &str| -> Vec<&str> { CMU_BONES.iter().filter(|b| b.1 == p).map(|b| b.0).collect() };
-        out.push('(');
-        let mut at = first;
-        loop {
-            let next = children(at);
-            if next.len() == 1 {
-                let _ = write!(out, "{at} ");
-                at = next[0];
-                continue;
-            }
-            if next.is_empty() {
-                out.push_str(at);
-            } else {
-                let _ = write!(out, "begin {at}");
-                for k in next {
-                    out.push(' ');
-                    write_limb(out, k);
-                }
-                out.push_str(" end");
-            }
-            break;
-        }
-        out.push(')');
-    }
-    skel.push_str("begin body");
-    for bone in CMU_BONES.iter().filter(|b| b.1 == "root") {
-        skel.push(' ');
-        write_limb(&mut skel, bone.0);
-    }
-    skel.push_str(" end\n");
-    let figure = figure(&skel, &coords);
-    assert_eq!(figure.len(), 31, "body and a joint per bone");
-    figure
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/mocap/11.asf"
+    );
+    let asf = std::fs::read_to_string(path).expect("the CMU sample 11.asf");
+    let imported = skel_import::import_asf(
+        skel_import::Input::new(&asf, FileId(0)),
+        None,
+        "cmu11",
+        &skel_import::ImportOptions::default(),
+    );
+    figure(&imported.skel_text, &imported.coords_text)
 }
 
 /// Eight frames of angles inside every range (a deterministic sweep).
@@ -284,7 +194,7 @@ fn case(c: &mut Criterion, name: &str, figure: Figure) {
 }
 
 fn benches(c: &mut Criterion) {
-    case(c, "cmu_31", cmu_figure());
+    case(c, "cmu_11", cmu_figure());
     case(c, "human_53", figure(HUMAN_SKEL, HUMAN_COORDS));
 }
 
