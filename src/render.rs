@@ -97,7 +97,9 @@ pub fn load_frames(input: &Path) -> Result<Frames, (i32, String)> {
     let figure = loaded.checked.figure;
     let sim = skel_sim::Processor::new(figure.clone())
         .map_err(|e| (exit::PROBLEMS, format!("the figure cannot be drawn: {e:?}")))?;
-    Ok(Frames::from_poses(&figure, &[sim.pose().clone()], 30.0))
+    let mut frames = Frames::new(&figure, 30.0);
+    frames.push_pose(sim.pose());
+    Ok(frames)
 }
 
 fn output_kind(path: &Path) -> Option<&'static str> {
@@ -109,7 +111,6 @@ fn output_kind(path: &Path) -> Option<&'static str> {
         _ => None,
     }
 }
-
 
 /// Runs `skelsim render`; returns the exit code.
 pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
@@ -159,7 +160,8 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
                         "svg" => skel_render::svg::to_svg(&picture, &title).into_bytes(),
                         _ => raster::png(&picture),
                     };
-                    write_atomically(&path, &bytes, None).map_err(|e| format!("{}: {e}", path.display()))
+                    write_atomically(&path, &bytes, None)
+                        .map_err(|e| format!("{}: {e}", path.display()))
                 },
                 &tick,
             );

@@ -1,13 +1,16 @@
 //! Speed of importing motion capture, in MB/s of source text, against `bvh_anim` in the same
 //! run.
 //!
-//! - `amc_11_01`: the whole import of CMU subject 11 (`11.asf` + `11_01.amc`, 464 KiB, 597
-//!   frames): reading, checking, writing and formatting the `.skel` and `.coords`, and a
-//!   pose per frame through the processor's forward kinematics. Throughput is the AMC's
-//!   bytes.
-//! - `bvh_similar/skel_import` and `bvh_similar/bvh_anim`: a BVH of about the AMC's size
-//!   (sinusoidal.bvh with its motion lines repeated), imported by skel (with poses) and
-//!   parsed by `bvh_anim` (which only parses: no poses).
+//! - `amc_11_01/parse`: CMU subject 11 (`11.asf` + `11_01.amc`, 464 KiB, 597 frames) read
+//!   into per-frame angle arrays ([`skel_import::parse_asf_amc`]): the part that corresponds
+//!   to `bvh_anim`'s parse.
+//! - `amc_11_01/import`: the whole import: that, then checking, writing and formatting the
+//!   `.skel` and `.coords`, and a pose per frame through the processor's forward kinematics.
+//!   Throughput is the AMC's bytes.
+//! - `bvh_similar/{parse,import,bvh_anim}`: a BVH of about the AMC's size (sinusoidal.bvh
+//!   with its motion lines repeated): skel's parse-only stage ([`skel_import::parse_bvh`]),
+//!   skel's whole import, and `bvh_anim`'s parse (which only parses: no poses), like for
+//!   like with `parse`.
 //!
 //! Outside the timed loops each case asserts that its import is clean and has every frame.
 //!
@@ -15,7 +18,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use skel_diagnostics::FileId;
-use skel_import::{import_asf, import_bvh, ImportOptions, Input};
+use skel_import::{import_asf, import_bvh, parse_asf_amc, parse_bvh, ImportOptions, Input};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -61,11 +64,27 @@ fn bench(c: &mut Criterion) {
     );
     assert!(!imported.has_errors());
     assert_eq!(imported.frames.as_ref().map(|f| f.frames.len()), Some(597));
+    let parsed = parse_asf_amc(
+        Input::new(&asf, FileId(0)),
+        Input::new(&amc, FileId(1)),
+        &options,
+    );
+    assert!(!parsed.diagnostics.iter().any(|d| d.is_error()));
+    assert_eq!(parsed.motion.frames(), 597);
 
     let mut group = c.benchmark_group("amc_11_01");
     group.throughput(Throughput::Bytes(amc.len() as u64));
     group.measurement_time(Duration::from_secs(10));
-    group.bench_function("skel_import", |b| {
+    group.bench_function("parse", |b| {
+        b.iter(|| {
+            parse_asf_amc(
+                Input::new(black_box(&asf), FileId(0)),
+                Input::new(black_box(&amc), FileId(1)),
+                &options,
+            )
+        })
+    });
+    group.bench_function("import", |b| {
         b.iter(|| {
             import_asf(
                 Input::new(black_box(&asf), FileId(0)),
@@ -88,13 +107,19 @@ fn bench(c: &mut Criterion) {
         imported.frames.as_ref().map(|f| f.frames.len()),
         Some(frames)
     );
+    let parsed = parse_bvh(Input::new(&bvh, FileId(0)), &options);
+    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+    assert_eq!(parsed.motion.frames(), frames);
     let parsed = bvh_anim::from_str(&bvh).expect("bvh_anim reads the BVH");
     assert_eq!(parsed.frames().len(), frames);
 
     let mut group = c.benchmark_group("bvh_similar");
     group.throughput(Throughput::Bytes(bvh.len() as u64));
     group.measurement_time(Duration::from_secs(10));
-    group.bench_function("skel_import", |b| {
+    group.bench_function("parse", |b| {
+        b.iter(|| parse_bvh(Input::new(black_box(&bvh), FileId(0)), &options))
+    });
+    group.bench_function("import", |b| {
         b.iter(|| import_bvh(Input::new(black_box(&bvh), FileId(0)), "similar", &options))
     });
     group.bench_function("bvh_anim", |b| {

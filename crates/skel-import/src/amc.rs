@@ -34,6 +34,15 @@ pub(crate) fn read(text: &str, diags: &mut Diags, asf: &Asf, fps: f64, limit: us
     let mut seen: Vec<Option<Span>> = vec![None; asf.names_in_order.len()];
     let mut unknown: Vec<(String, Span, usize)> = Vec::new();
     let mut unknown_index: HashMap<String, usize> = HashMap::new();
+    // Bones come in the same order every frame: the bone that followed each one (slot 0: the
+    // first of a frame, slot i + 1: after bone i) last time is tried before the hash look-up.
+    let chans_of: Vec<Option<&[Chan]>> = asf
+        .names_in_order
+        .iter()
+        .map(|n| asf.channels.get(n).map(Vec::as_slice))
+        .collect();
+    let mut after: Vec<Option<usize>> = vec![None; asf.names_in_order.len() + 1];
+    let mut previous = 0;
     let mut values: Vec<Word<'_>> = Vec::with_capacity(8);
     let mut stopped = false;
 
@@ -137,7 +146,15 @@ pub(crate) fn read(text: &str, diags: &mut Diags, asf: &Asf, fps: f64, limit: us
                     );
                 }
             }
+            if motion.frames() == 1 {
+                // The first frame's length tells how many more the rest of the text holds,
+                // about: room for them, so that the frames are not copied as they grow.
+                let first_frame = frame.map_or(first.start, |(_, s)| s.start as usize);
+                let per_frame = first.start.saturating_sub(first_frame).max(1);
+                motion.reserve_frames((text.len() - first.start) / per_frame + 1);
+            }
             frame = Some((n, span));
+            previous = 0;
             if !motion.start_frame() {
                 diags.at(
                     Code::ImportTooLarge,
@@ -169,7 +186,12 @@ pub(crate) fn read(text: &str, diags: &mut Diags, asf: &Asf, fps: f64, limit: us
             continue;
         }
         let span = diags.span(first.start..first.end());
-        let Some(&(bone, chans)) = index.get(first.text) else {
+        let predicted = after[previous].filter(|&i| asf.names_in_order[i] == first.text);
+        let found = match predicted {
+            Some(i) => chans_of[i].map(|c| (i, c)),
+            None => index.get(first.text).copied(),
+        };
+        let Some((bone, chans)) = found else {
             match unknown_index.get(first.text) {
                 Some(&i) => unknown[i].2 += 1,
                 None => {
@@ -195,6 +217,8 @@ pub(crate) fn read(text: &str, diags: &mut Diags, asf: &Asf, fps: f64, limit: us
             );
             continue;
         }
+        after[previous] = Some(bone);
+        previous = bone + 1;
         seen[bone] = Some(span);
         values.clear();
         values.extend(ws);

@@ -683,6 +683,12 @@ fn read_motion<'t>(
                 rest_body,
                 options.max_joint_frames,
             ));
+            if let Some((n, _)) = declared {
+                // A frame takes at least two bytes a channel (`0 `): no more room than the
+                // rest of the text can fill, whatever the count says.
+                let room = (text.len() - line.start) / (2 * chans.len().max(1));
+                motion.as_mut().expect("made").reserve_frames(n.min(room));
+            }
             // This line is the first frame.
             read_frame(
                 diags,

@@ -43,6 +43,7 @@ use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
 use skel_model::Figure;
 use skel_sim::frames::Frames;
 use skel_sim::Processor;
+pub use source::SrcMotion;
 
 /// The most joints (bones) a figure may have.
 pub const MAX_JOINTS: usize = 100_000;
@@ -115,17 +116,54 @@ impl Imported {
     }
 }
 
-/// Imports an Acclaim skeleton and, if given, its motion. `name` names the figure (the
-/// `.asf`'s stem) in the written files' comments.
-pub fn import_asf(
+/// Motion as read from its source, before the movement processor: what `bvh_anim`'s parse
+/// gives, and the part of an import that reads text.
+#[derive(Clone, Debug)]
+pub struct Parsed {
+    /// The joints, in the skeleton's pre-order.
+    pub joints: usize,
+    /// Per frame the body's position and per joint its angles (degrees, in declaration order,
+    /// unused slots 0): `frames × joints` entries in `motion.angles`.
+    pub motion: SrcMotion,
+    /// Every problem in the sources, in reading order.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// Reads an Acclaim skeleton and its motion into angles, without writing, checking or posing
+/// the figure (the parse-only stage of [`import_asf`]).
+pub fn parse_asf_amc(asf: Input<'_>, amc: Input<'_>, options: &ImportOptions) -> Parsed {
+    let (read, motion, mut diagnostics) = read_asf_amc(asf, Some(amc), options);
+    skel_diagnostics::sort_diagnostics(&mut diagnostics);
+    Parsed {
+        joints: read.figure.joints.len(),
+        motion: motion.unwrap_or_default(),
+        diagnostics,
+    }
+}
+
+/// Reads a BVH file's hierarchy and motion into angles, without writing, checking or posing
+/// the figure (the parse-only stage of [`import_bvh`]).
+pub fn parse_bvh(bvh: Input<'_>, options: &ImportOptions) -> Parsed {
+    let mut diags = Diags::new(bvh.file);
+    let (figure, motion) = bvh::read(bvh.text, &mut diags, options);
+    let mut diagnostics = diags.finish();
+    skel_diagnostics::sort_diagnostics(&mut diagnostics);
+    Parsed {
+        joints: figure.joints.len(),
+        motion,
+        diagnostics,
+    }
+}
+
+/// The ASF and, if given, the AMC read, with their diagnostics (ASF's first).
+fn read_asf_amc(
     asf: Input<'_>,
     amc: Option<Input<'_>>,
-    name: &str,
     options: &ImportOptions,
-) -> Imported {
+) -> (asf::Asf, Option<SrcMotion>, Vec<Diagnostic>) {
     let mut asf_diags = Diags::new(asf.file);
-    let mut read = asf::read(asf.text, &mut asf_diags, options);
-    let renamed = source::assign_names(&mut read.figure.joints);
+    let read = asf::read(asf.text, &mut asf_diags, options);
+    let mut diagnostics = asf_diags.finish();
     let motion = amc.map(|amc| {
         let mut amc_diags = Diags::new(amc.file);
         let motion = amc::read(
@@ -135,13 +173,22 @@ pub fn import_asf(
             options.amc_fps,
             options.max_joint_frames,
         );
-        (motion, amc_diags.finish())
+        diagnostics.extend(amc_diags.finish());
+        motion
     });
-    let mut diagnostics = asf_diags.finish();
-    let motion = motion.map(|(m, d)| {
-        diagnostics.extend(d);
-        m
-    });
+    (read, motion, diagnostics)
+}
+
+/// Imports an Acclaim skeleton and, if given, its motion. `name` names the figure (the
+/// `.asf`'s stem) in the written files' comments.
+pub fn import_asf(
+    asf: Input<'_>,
+    amc: Option<Input<'_>>,
+    name: &str,
+    options: &ImportOptions,
+) -> Imported {
+    let (mut read, motion, diagnostics) = read_asf_amc(asf, amc, options);
+    let renamed = source::assign_names(&mut read.figure.joints);
     finish(
         &read.figure,
         motion.as_ref(),
@@ -224,15 +271,16 @@ fn finish(
         }
         let processor = Processor::new(checked.figure.clone()).ok()?;
         let n = checked.figure.len();
-        let mut poses = Vec::with_capacity(motion.frames());
+        let mut frames = Frames::new(&checked.figure, motion.fps);
+        frames.frames.reserve(motion.frames());
+        let mut pose = skel_sim::Pose::default();
         let mut report = skel_sim::FkReport::default();
         for (f, &body) in motion.body.iter().enumerate() {
-            let mut pose = skel_sim::Pose::default();
             let angles = motion.angles.get(f * n..(f + 1) * n).unwrap_or(&[]);
             processor.pose_from_angles_into(body, angles, &mut pose, &mut report);
-            poses.push(pose);
+            frames.push_pose(&pose);
         }
-        Some(Frames::from_poses(&checked.figure, &poses, motion.fps))
+        Some(frames)
     });
     skel_diagnostics::sort_diagnostics(&mut diagnostics);
     Imported {

@@ -44,6 +44,16 @@ impl Motion {
         }
     }
 
+    /// Room for `frames` more frames (within the limit), so that the frames are not copied
+    /// as they grow. A count from the file is bounded by the caller by what the text can
+    /// hold.
+    pub fn reserve_frames(&mut self, frames: usize) {
+        let joints = self.joints.max(1);
+        let frames = frames.min(self.limit / joints);
+        self.out.body.reserve(frames);
+        self.out.angles.reserve(frames.saturating_mul(self.joints));
+    }
+
     pub fn frames(&self) -> usize {
         self.out.frames()
     }

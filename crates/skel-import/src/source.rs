@@ -42,7 +42,7 @@ pub(crate) struct SrcFigure {
 /// Motion: per frame the body's position and, per joint, its angles in declaration order
 /// (degrees; unused slots 0).
 #[derive(Clone, Debug, Default)]
-pub(crate) struct SrcMotion {
+pub struct SrcMotion {
     pub fps: f64,
     pub body: Vec<DVec3>,
     /// `frames × joints` entries.

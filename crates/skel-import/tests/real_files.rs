@@ -468,3 +468,45 @@ fn bvh_rotation_orders_compose_as_written() {
         }
     }
 }
+
+/// The parse-only stage reads the angles the whole import poses: every frame's angles, per
+/// joint in declaration order, are the frames' angles, for the CMU clip and the BVH.
+#[test]
+fn the_parse_only_stage_reads_the_angles_the_import_poses() {
+    let options = ImportOptions::default();
+    let asf = data("11.asf");
+    let amc = data("11_01.amc");
+    let bvh = data("sinusoidal.bvh");
+    let cases = [
+        (
+            skel_import::parse_asf_amc(
+                Input::new(&asf, FileId(0)),
+                Input::new(&amc, FileId(1)),
+                &options,
+            ),
+            import_asf(
+                Input::new(&asf, FileId(0)),
+                Some(Input::new(&amc, FileId(1))),
+                "11",
+                &options,
+            ),
+        ),
+        (
+            skel_import::parse_bvh(Input::new(&bvh, FileId(0)), &options),
+            import_bvh(Input::new(&bvh, FileId(0)), "sinusoidal", &options),
+        ),
+    ];
+    for (parsed, imported) in cases {
+        assert_eq!(parsed.diagnostics, imported.diagnostics);
+        let frames = imported.frames.expect("motion");
+        assert_eq!(parsed.joints, imported.figure.len());
+        assert_eq!(parsed.motion.frames(), frames.frames.len());
+        assert!(frames.frames.len() > 100);
+        for (f, frame) in frames.frames.iter().enumerate() {
+            for (j, angles) in frame.angles.iter().enumerate() {
+                let read = &parsed.motion.angles[f * parsed.joints + j];
+                assert_eq!(angles[..], read[..angles.len()], "frame {f}, joint {j}");
+            }
+        }
+    }
+}

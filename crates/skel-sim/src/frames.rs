@@ -62,28 +62,43 @@ pub fn joint_infos(figure: &Figure) -> Vec<JointInfo> {
 }
 
 impl Frames {
-    /// Frames of a figure from poses the movement processor made.
-    pub fn from_poses(figure: &Figure, poses: &[Pose], fps: f64) -> Frames {
-        let axes: Vec<usize> = figure.axes.iter().map(|a| a.len()).collect();
+    /// Frames of a figure with no frames yet: [`Frames::push_pose`] appends them.
+    pub fn new(figure: &Figure, fps: f64) -> Frames {
         Frames {
             format: FORMAT.to_string(),
             version: VERSION,
             fps,
             joints: joint_infos(figure),
-            frames: poses
-                .iter()
-                .map(|pose| FrameData {
-                    positions: pose.positions.iter().map(|p| p.to_array()).collect(),
-                    orientations: pose.frames.iter().map(|q| q.to_array()).collect(),
-                    angles: pose
-                        .angles
-                        .iter()
-                        .zip(&axes)
-                        .map(|(a, &n)| a[..n].to_vec())
-                        .collect(),
-                })
-                .collect(),
+            frames: Vec::new(),
         }
+    }
+
+    /// Appends a frame: a pose the movement processor made for this figure (each joint's
+    /// angles cut to its declared axes). The one way frames are made from poses: a caller
+    /// that makes poses one after another reuses one [`Pose`] and pushes each, with no
+    /// list of poses collected first.
+    pub fn push_pose(&mut self, pose: &Pose) {
+        let joints = &self.joints;
+        self.frames.push(FrameData {
+            positions: pose.positions.iter().map(|p| p.to_array()).collect(),
+            orientations: pose.frames.iter().map(|q| q.to_array()).collect(),
+            angles: pose
+                .angles
+                .iter()
+                .zip(joints)
+                .map(|(a, j)| a[..j.axes.len()].to_vec())
+                .collect(),
+        });
+    }
+
+    /// Frames of a figure from poses the movement processor made.
+    pub fn from_poses(figure: &Figure, poses: &[Pose], fps: f64) -> Frames {
+        let mut frames = Frames::new(figure, fps);
+        frames.frames.reserve(poses.len());
+        for pose in poses {
+            frames.push_pose(pose);
+        }
+        frames
     }
 }
 
