@@ -140,18 +140,25 @@ pub struct FkReport {
     pub missing_joints: usize,
     /// How many entries past the figure's last joint were ignored.
     pub extra_joints: usize,
+    /// How many links ([`Processor::pose_from_angles_and_links_into`]) were ignored: not a
+    /// dependent of the top node, not finite, or out of joint order.
+    pub ignored_links: usize,
 }
 
 impl FkReport {
     /// No angle out of range, none ignored, one entry per joint.
     pub fn is_clean(&self) -> bool {
-        self.issues.is_empty() && self.missing_joints == 0 && self.extra_joints == 0
+        self.issues.is_empty()
+            && self.missing_joints == 0
+            && self.extra_joints == 0
+            && self.ignored_links == 0
     }
 
     fn clear(&mut self) {
         self.issues.clear();
         self.missing_joints = 0;
         self.extra_joints = 0;
+        self.ignored_links = 0;
     }
 }
 
@@ -358,8 +365,9 @@ impl Processor {
     /// (carried by its parent) is `R_a1(θ1) · R_a2(θ2) · R_a3(θ3)` in its initial local
     /// axes; it turns the joint's whole subtree about the joint's position; the top node's
     /// angles turn the whole figure about it, and `body_position` translates everything.
-    /// Joints keep their initial offsets from their parents (so a pose a pivot of `body`
-    /// reached, which moves the top node's dependents apart, is not one this reproduces).
+    /// Joints keep their initial offsets from their parents; a pose a pivot of `body`
+    /// reached, which moves the top node's dependents apart, needs their links too:
+    /// [`Processor::pose_from_angles_and_links_into`].
     ///
     /// Angles beyond a declared range are applied, not clamped, and reported; non-finite
     /// angles and non-zero angles past a joint's declared axes are taken as 0 and reported.
@@ -385,7 +393,32 @@ impl Processor {
         out: &mut Pose,
         report: &mut FkReport,
     ) {
+        self.pose_from_angles_and_links_into(body_position, &[], angles, out, report);
+    }
+
+    /// [`Processor::pose_from_angles_into`] for a pose in which some dependents of the top
+    /// node stand apart from where they started. The top node's links are not bones (a
+    /// pivot of the pelvis about a hip moves the pelvis relative to `body`), so a pose is
+    /// the angles *and* those links: `links` gives, for such a dependent, its offset from the
+    /// top node in the top node's turned axes as they were globally in the initial pose
+    /// (`F_body · O_body⁻¹`; BVH's sense of a position channel), in joint order. A dependent
+    /// without a link keeps its initial offset. Links that are not for a dependent of the top
+    /// node, not finite, or out of joint order are ignored and counted in the report.
+    pub fn pose_from_angles_and_links_into(
+        &self,
+        body_position: DVec3,
+        links: &[(JointId, DVec3)],
+        angles: &[[f64; 3]],
+        out: &mut Pose,
+        report: &mut FkReport,
+    ) {
         report.clear();
+        let mut next_link = 0;
+        let top_rest_inverse = self
+            .initial
+            .frames
+            .first()
+            .map_or(DQuat::IDENTITY, |q| q.inverse());
         let n = self.figure.len();
         report.missing_joints = n.saturating_sub(angles.len());
         report.extra_joints = angles.len().saturating_sub(n);
@@ -419,8 +452,28 @@ impl Processor {
             }
             out.angles[j] = used;
             let p = parent[j];
+            let mut link = None;
+            while let Some(&(joint, offset)) = links.get(next_link) {
+                if joint as usize > j {
+                    break;
+                }
+                next_link += 1;
+                let valid = joint as usize == j
+                    && p != NO_PARENT
+                    && parent[p as usize] == NO_PARENT
+                    && offset.is_finite();
+                if valid {
+                    link = Some(offset);
+                } else {
+                    report.ignored_links += 1;
+                }
+            }
             let (position, parent_frame) = if p == NO_PARENT {
                 (body_position, DQuat::IDENTITY)
+            } else if let Some(offset) = link {
+                let parent_frame = out.frames[p as usize];
+                let turned = parent_frame * top_rest_inverse;
+                (out.positions[p as usize] + turned * offset, parent_frame)
             } else {
                 let pu = p as usize;
                 // A joint that does not turn, on a parent exactly where it starts, is exactly
@@ -451,6 +504,7 @@ impl Processor {
             out.positions[j] = position;
             out.frames[j] = frame;
         }
+        report.ignored_links += links.len() - next_link;
     }
 
     /// Sets the whole pose from joint angles: [`Processor::pose_from_angles`] into the

@@ -323,3 +323,71 @@ fn a_hand_built_figure_with_no_rotation_for_an_orientation_is_refused() {
     let sim = Processor::new(figure).unwrap();
     assert_eq!(sim.initial_pose().frames[3], DQuat::IDENTITY);
 }
+
+/// The links of the top node's dependents in a pose: each one's offset from the top node in
+/// the top node's turned axes as they were globally in the initial pose.
+fn links_of(sim: &Processor, pose: &Pose) -> Vec<(u32, DVec3)> {
+    let figure = sim.figure();
+    let turned = pose.frames[0] * sim.initial_pose().frames[0].inverse();
+    figure
+        .children(0)
+        .map(|j| {
+            let offset = turned.inverse() * (pose.positions[j as usize] - pose.positions[0]);
+            (j, offset)
+        })
+        .collect()
+}
+
+#[test]
+fn a_pelvis_pivoted_about_a_hip_comes_back_with_its_link() {
+    for (name, mut sim) in [("human", human()), ("oriented human", oriented_human())] {
+        let pelvis = id(&sim, "pelvis");
+        let hip = id(&sim, "l_hip");
+        let body = sim.figure().joint("body").unwrap();
+        sim.bend(&Request::bend(body, Axis::Y, 25.0)).unwrap();
+        // The pelvis turns about the left hip: it moves relative to `body`.
+        sim.bend(&Request::pivot(pelvis, &[hip], Axis::Z, 8.0))
+            .expect("a pivot of the pelvis about a hip");
+        sim.bend(&Request::bend(id(&sim, "l_knee"), Axis::X, 40.0))
+            .unwrap();
+        let at = sim.pose().positions[0];
+        let mut report = Default::default();
+        let mut without = Pose::default();
+        sim.pose_from_angles_into(at, &sim.pose().angles, &mut without, &mut report);
+        let (moved, _) = difference(&sim, sim.pose(), &without);
+        assert!(
+            moved > 1e-4,
+            "{name}: the pivot did not move the pelvis's link"
+        );
+        let links = links_of(&sim, sim.pose());
+        let mut with = Pose::default();
+        sim.pose_from_angles_and_links_into(at, &links, &sim.pose().angles, &mut with, &mut report);
+        assert!(report.is_clean(), "{name}: {report:?}");
+        let (position, axes) = difference(&sim, sim.pose(), &with);
+        assert!(
+            position < 1e-9 && axes < 1e-9,
+            "{name}: positions differ by {position:e}, axes by {axes:e}"
+        );
+    }
+}
+
+#[test]
+fn links_that_are_not_the_top_nodes_are_ignored_and_counted() {
+    let sim = human();
+    let n = sim.figure().len();
+    let at = sim.initial_pose().positions[0];
+    let knee = id(&sim, "l_knee");
+    let pelvis = id(&sim, "pelvis");
+    let links = [
+        (pelvis, DVec3::new(0.0, f64::NAN, 0.0)),
+        (knee, DVec3::ONE),
+        (pelvis, DVec3::ONE),
+        (n as u32 + 4, DVec3::ONE),
+    ];
+    let mut out = Pose::default();
+    let mut report = Default::default();
+    sim.pose_from_angles_and_links_into(at, &links, &vec![[0.0; 3]; n], &mut out, &mut report);
+    // Not finite; not a dependent of `body`; out of joint order; past the last joint.
+    assert_eq!(report.ignored_links, 4);
+    assert_eq!(&out, sim.initial_pose());
+}
