@@ -5,10 +5,9 @@
 //! files that check without errors.
 
 use proptest::prelude::*;
-use proptest::sample::Index;
 use skel_diagnostics::{Diagnostic, FileId, Span};
 use skel_import::{import_asf, import_bvh, ImportOptions, Imported, Input};
-use skel_testkit::{apply, Mutation};
+use skel_testkit::{fragment, mutate, mutation};
 use std::time::Duration;
 
 const ASF: FileId = FileId(0);
@@ -73,34 +72,6 @@ const FRAGMENTS: &[&str] = &[
     "-",
     "é",
 ];
-
-fn fragment() -> impl Strategy<Value = Vec<u8>> {
-    prop_oneof![
-        any::<u8>().prop_map(|b| vec![b]),
-        prop::sample::select(vec![&b"\xc3"[..], b"\xff", b"\xed\xa0\x80"]).prop_map(<[u8]>::to_vec),
-        prop::sample::select(FRAGMENTS).prop_map(|s| s.as_bytes().to_vec()),
-    ]
-}
-
-fn mutation() -> impl Strategy<Value = Mutation> {
-    prop_oneof![
-        3 => (any::<Index>(), 0usize..64).prop_map(|(at, len)| Mutation::Delete { at, len }),
-        3 => (any::<Index>(), prop::collection::vec(fragment(), 1..4).prop_map(|p| p.concat()))
-            .prop_map(|(at, bytes)| Mutation::Insert { at, bytes }),
-        2 => (any::<Index>(), 0usize..200).prop_map(|(at, len)| Mutation::Duplicate { at, len }),
-        2 => (any::<Index>(), any::<Index>(), 1usize..100).prop_map(|(a, b, len)| Mutation::Swap { a, b, len }),
-        2 => (any::<Index>(), any::<u8>()).prop_map(|(at, byte)| Mutation::Replace { at, byte }),
-        1 => any::<Index>().prop_map(|at| Mutation::Truncate { at }),
-    ]
-}
-
-fn mutate(text: &str, mutations: &[Mutation]) -> Vec<u8> {
-    let mut bytes = text.as_bytes().to_vec();
-    for m in mutations {
-        apply(&mut bytes, m);
-    }
-    bytes
-}
 
 fn options() -> ImportOptions {
     ImportOptions {
@@ -188,24 +159,24 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
     #[test]
-    fn mutated_asf(mutations in prop::collection::vec(mutation(), 1..8)) {
+    fn mutated_asf(mutations in prop::collection::vec(mutation(FRAGMENTS), 1..8)) {
         let asf = mutate(&data("11.asf"), &mutations);
         run_asf(asf, short_amc().into_bytes()).map_err(TestCaseError::fail)?;
     }
 
     #[test]
-    fn mutated_amc(mutations in prop::collection::vec(mutation(), 1..8)) {
+    fn mutated_amc(mutations in prop::collection::vec(mutation(FRAGMENTS), 1..8)) {
         let amc = mutate(&short_amc(), &mutations);
         run_asf(data("11.asf").into_bytes(), amc).map_err(TestCaseError::fail)?;
     }
 
     #[test]
-    fn mutated_bvh(mutations in prop::collection::vec(mutation(), 1..8)) {
+    fn mutated_bvh(mutations in prop::collection::vec(mutation(FRAGMENTS), 1..8)) {
         run_bvh(mutate(&data("sinusoidal.bvh"), &mutations)).map_err(TestCaseError::fail)?;
     }
 
     #[test]
-    fn random_bytes_as_every_format(bytes in prop::collection::vec(fragment(), 0..200).prop_map(|p| p.concat())) {
+    fn random_bytes_as_every_format(bytes in prop::collection::vec(fragment(FRAGMENTS), 0..200).prop_map(|p| p.concat())) {
         run_asf(bytes.clone(), bytes.clone()).map_err(TestCaseError::fail)?;
         run_bvh(bytes).map_err(TestCaseError::fail)?;
     }

@@ -7,10 +7,10 @@
 //! `tests/robustness.rs`: skel-model does not depend on skel-report.
 
 use proptest::prelude::*;
-use proptest::sample::Index;
 use skel_diagnostics::{Code, Diagnostic, FileId, Span};
 use skel_model::display::{binary_tree, joint_tree};
 use skel_model::{apply_coords_text, check_skeleton, Checked, NO_PARENT};
+use skel_testkit::{fragment, mutate, mutation};
 use std::time::{Duration, Instant};
 
 const SKEL: FileId = FileId(0);
@@ -274,19 +274,10 @@ const FRAGMENTS: &[&str] = &[
     "x 1000 -1000",
 ];
 
-fn fragment() -> impl Strategy<Value = Vec<u8>> {
-    prop_oneof![
-        any::<u8>().prop_map(|b| vec![b]),
-        prop::sample::select(vec![&b"\xc3"[..], b"\xe3\x80", b"\xff", b"\xed\xa0\x80"])
-            .prop_map(<[u8]>::to_vec),
-        prop::sample::select(FRAGMENTS).prop_map(|s| s.as_bytes().to_vec()),
-    ]
-}
-
 fn random_bytes() -> impl Strategy<Value = Vec<u8>> {
     prop_oneof![
         prop::collection::vec(any::<u8>(), 0..512),
-        prop::collection::vec(fragment(), 0..160).prop_map(|parts| parts.concat()),
+        prop::collection::vec(fragment(FRAGMENTS), 0..160).prop_map(|parts| parts.concat()),
     ]
 }
 
@@ -307,33 +298,12 @@ fn token_soup() -> impl Strategy<Value = Vec<u8>> {
     })
 }
 
-use skel_testkit::{apply, Mutation};
-
-fn mutation() -> impl Strategy<Value = Mutation> {
-    prop_oneof![
-        3 => (any::<Index>(), 0usize..64).prop_map(|(at, len)| Mutation::Delete { at, len }),
-        3 => (any::<Index>(), prop::collection::vec(fragment(), 1..4).prop_map(|p| p.concat()))
-            .prop_map(|(at, bytes)| Mutation::Insert { at, bytes }),
-        2 => (any::<Index>(), 0usize..200).prop_map(|(at, len)| Mutation::Duplicate { at, len }),
-        2 => (any::<Index>(), any::<Index>(), 1usize..100).prop_map(|(a, b, len)| Mutation::Swap { a, b, len }),
-        2 => (any::<Index>(), any::<u8>()).prop_map(|(at, byte)| Mutation::Replace { at, byte }),
-    ]
-}
-
-fn mutate(text: &str, mutations: &[Mutation]) -> Vec<u8> {
-    let mut bytes = text.as_bytes().to_vec();
-    for m in mutations {
-        apply(&mut bytes, m);
-    }
-    bytes
-}
-
 /// A bundled skeleton and its coordinate file, each mutated (possibly not at all).
 fn mutated_pair() -> impl Strategy<Value = (Vec<u8>, Vec<u8>)> {
     (
         0..COORD_FILES.len(),
-        prop::collection::vec(mutation(), 0..6),
-        prop::collection::vec(mutation(), 0..6),
+        prop::collection::vec(mutation(FRAGMENTS), 0..6),
+        prop::collection::vec(mutation(FRAGMENTS), 0..6),
     )
         .prop_map(|(i, ms, mc)| (mutate(SKELETONS[i].1, &ms), mutate(COORD_FILES[i].1, &mc)))
 }

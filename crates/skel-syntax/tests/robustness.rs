@@ -13,6 +13,7 @@ use skel_diagnostics::{Diagnostic, FileId, Span};
 use skel_syntax::lexer::{Lexer, Tok};
 use skel_syntax::tree::{CompoundParts, LimbParts, NodeKind, NO_HEAD};
 use skel_syntax::{decode, parse_coords, parse_skeleton, ParsedCoords, ParsedSkeleton};
+use skel_testkit::{fragment, mutate, mutation};
 use std::time::Duration;
 
 /// Not FileId(0), so that a span made with the wrong file id is caught.
@@ -337,27 +338,10 @@ const FRAGMENTS: &[&str] = &[
     "a: x 0 1;",
 ];
 
-fn fragment() -> impl Strategy<Value = Vec<u8>> {
-    prop_oneof![
-        any::<u8>().prop_map(|b| vec![b]),
-        // Truncated and stray UTF-8 sequences.
-        prop::sample::select(vec![
-            &b"\xc3"[..],
-            b"\xe3\x80",
-            b"\xff",
-            b"\xed\xa0\x80",
-            b"\xf4\x90\x80\x80",
-            b"\xc0\x80"
-        ])
-        .prop_map(<[u8]>::to_vec),
-        prop::sample::select(FRAGMENTS).prop_map(|s| s.as_bytes().to_vec()),
-    ]
-}
-
 fn random_bytes() -> impl Strategy<Value = Vec<u8>> {
     prop_oneof![
         prop::collection::vec(any::<u8>(), 0..512),
-        prop::collection::vec(fragment(), 0..160).prop_map(|parts| parts.concat()),
+        prop::collection::vec(fragment(FRAGMENTS), 0..160).prop_map(|parts| parts.concat()),
     ]
 }
 
@@ -402,33 +386,13 @@ fn token_soup() -> impl Strategy<Value = String> {
     })
 }
 
-use skel_testkit::{apply, Mutation};
-
-fn mutation() -> impl Strategy<Value = Mutation> {
-    prop_oneof![
-        3 => (any::<Index>(), 0usize..64).prop_map(|(at, len)| Mutation::Delete { at, len }),
-        3 => (any::<Index>(), prop::collection::vec(fragment(), 1..4).prop_map(|p| p.concat()))
-            .prop_map(|(at, bytes)| Mutation::Insert { at, bytes }),
-        2 => (any::<Index>(), 0usize..200).prop_map(|(at, len)| Mutation::Duplicate { at, len }),
-        2 => (any::<Index>(), any::<Index>(), 1usize..100).prop_map(|(a, b, len)| Mutation::Swap { a, b, len }),
-        2 => (any::<Index>(), any::<u8>()).prop_map(|(at, byte)| Mutation::Replace { at, byte }),
-        1 => any::<Index>().prop_map(|at| Mutation::Truncate { at }),
-    ]
-}
-
 fn mutated_file() -> impl Strategy<Value = Vec<u8>> {
     let files: Vec<&'static str> = all_files().map(|f| f.1).collect();
     (
         prop::sample::select(files),
-        prop::collection::vec(mutation(), 1..8),
+        prop::collection::vec(mutation(FRAGMENTS), 1..8),
     )
-        .prop_map(|(text, mutations)| {
-            let mut bytes = text.as_bytes().to_vec();
-            for m in &mutations {
-                apply(&mut bytes, m);
-            }
-            bytes
-        })
+        .prop_map(|(text, mutations)| mutate(text, &mutations))
 }
 
 // ---- Comments are trivia ----

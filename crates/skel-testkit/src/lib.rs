@@ -1,7 +1,9 @@
 //! Test support shared by the robustness tests of skel-syntax, skel-model and the programs:
-//! running a check on a small stack with a deadline, and mutating files byte-wise. A
-//! dev-dependency only; the programs never link it.
+//! running a check on a small stack with a deadline, and mutating files byte-wise (the one
+//! mutation strategy: each caller passes its format's fragments). A dev-dependency only; the
+//! programs never link it.
 
+use proptest::prelude::*;
 use proptest::sample::Index;
 use std::sync::mpsc;
 use std::time::Duration;
@@ -83,4 +85,48 @@ pub fn apply(bytes: &mut Vec<u8>, mutation: &Mutation) {
         }
         Mutation::Truncate { at } => bytes.truncate(pos(at)),
     }
+}
+
+/// Bytes that are not UTF-8: truncated and stray sequences, an encoded surrogate, a code point
+/// past U+10FFFF, an overlong encoding.
+pub const BAD_UTF8: &[&[u8]] = &[
+    b"\xc3",
+    b"\xe3\x80",
+    b"\xff",
+    b"\xed\xa0\x80",
+    b"\xf4\x90\x80\x80",
+    b"\xc0\x80",
+];
+
+/// A piece of input: any byte, a sequence of [`BAD_UTF8`], or one of `fragments` (a format's
+/// words and lines, well-formed and not).
+pub fn fragment(fragments: &'static [&'static str]) -> impl Strategy<Value = Vec<u8>> {
+    prop_oneof![
+        any::<u8>().prop_map(|b| vec![b]),
+        prop::sample::select(BAD_UTF8).prop_map(<[u8]>::to_vec),
+        prop::sample::select(fragments).prop_map(|s| s.as_bytes().to_vec()),
+    ]
+}
+
+/// One byte-wise change to a file, of every kind: deletions, insertions of one to three
+/// [`fragment`]s, duplications, swaps, replaced bytes and truncations.
+pub fn mutation(fragments: &'static [&'static str]) -> impl Strategy<Value = Mutation> {
+    prop_oneof![
+        3 => (any::<Index>(), 0usize..64).prop_map(|(at, len)| Mutation::Delete { at, len }),
+        3 => (any::<Index>(), prop::collection::vec(fragment(fragments), 1..4).prop_map(|p| p.concat()))
+            .prop_map(|(at, bytes)| Mutation::Insert { at, bytes }),
+        2 => (any::<Index>(), 0usize..200).prop_map(|(at, len)| Mutation::Duplicate { at, len }),
+        2 => (any::<Index>(), any::<Index>(), 1usize..100).prop_map(|(a, b, len)| Mutation::Swap { a, b, len }),
+        2 => (any::<Index>(), any::<u8>()).prop_map(|(at, byte)| Mutation::Replace { at, byte }),
+        1 => any::<Index>().prop_map(|at| Mutation::Truncate { at }),
+    ]
+}
+
+/// `text` with `mutations` applied in order.
+pub fn mutate(text: &str, mutations: &[Mutation]) -> Vec<u8> {
+    let mut bytes = text.as_bytes().to_vec();
+    for m in mutations {
+        apply(&mut bytes, m);
+    }
+    bytes
 }
