@@ -118,7 +118,7 @@ codes! {
     FrameOutOfOrder = "E0614", "frame-out-of-order", Error, "An AMC frame number that does not follow the one before it.";
     MotionOutsideLimits = "W0615", "motion-outside-limits", Warning, "Imported motion turns a joint outside its limits (one warning per joint and axis).";
     ImportTooLarge = "E0616", "import-too-large", Error, "An imported file with more frames or bones than skel imports.";
-    IgnoredChannel = "W0617", "ignored-channel", Warning, "A translation channel on a joint other than the root (ASF `tx`/`l`, BVH position): skel's joints only turn, so it is ignored.";
+    IgnoredChannel = "W0617", "ignored-channel", Warning, "A translation channel on a joint below the root's dependents (ASF `tx`/`l` on any bone, BVH position deeper than a child of the root): skel's joints only turn, so it is ignored.";
     UnknownSection = "W0618", "unknown-section", Warning, "An ASF section or bone field, or an AMC header, that skel does not know: ignored.";
     UnreadableFile = "E0901", "unreadable-file", Error, "A file that cannot be read.";
     FileTooLarge = "E0902", "file-too-large", Error, "A file larger than 4 GiB.";

@@ -126,32 +126,33 @@ fn the_human_to_bvh_and_back() {
 }
 
 /// The walk moves the pelvis relative to `body` (the export writes position channels for
-/// it), and skel's importer keeps only the root's position channels (W0617).
-/// FIXME: when the importer reads position channels below the root, this round trip should
-/// agree everywhere, as the others do.
+/// it: `body`'s links are not bones); the importer reads them back as the top node's links,
+/// so the walk comes back everywhere, pelvis list included.
 #[test]
-fn the_walk_through_the_importer_loses_the_pelvis_offset() {
+fn the_walk_comes_back_through_the_importer_pelvis_offset_included() {
     let figure = bundled("human");
     let frames = run(&figure, WALK);
     let motion = Motion::new(&figure, Some(&frames)).unwrap();
     let text = bvh::write(&motion);
+    let with_positions = text.lines().filter(|l| l.contains("Xposition")).count();
+    assert_eq!(
+        with_positions, 2,
+        "position channels on the root and the pelvis"
+    );
     let again = import_bvh(
         Input::new(&text, FileId(5)),
         "walk",
         &ImportOptions::default(),
     );
     assert!(!again.has_errors(), "{:#?}", again.diagnostics);
-    assert!(again.diagnostics.iter().any(
-        |d| d.code == skel_diagnostics::Code::IgnoredChannel && d.message.contains("`pelvis`")
-    ));
+    // No W0617 for the pelvis, and no W0306 for a zero-length `End Site` after each leaf.
+    assert!(again.diagnostics.is_empty(), "{:#?}", again.diagnostics);
+    assert_eq!(
+        again.figure.len(),
+        figure.len(),
+        "the same joints, none added"
+    );
     let back = again.frames.as_ref().unwrap();
-    let body = again.figure.joint("body").unwrap() as usize;
-    let mut body_worst: f64 = 0.0;
-    for (x, y) in frames.frames.iter().zip(&back.frames) {
-        body_worst =
-            body_worst.max(DVec3::from(x.positions[0]).distance(DVec3::from(y.positions[body])));
-    }
-    assert!(body_worst < 1e-9, "{body_worst:e}");
     let worst = compare(&figure, &frames, &again.figure, back);
-    assert!(worst > 1e-6, "the pelvis's offset came back: {worst:e}");
+    assert!(worst < 1e-9, "{worst:e}");
 }

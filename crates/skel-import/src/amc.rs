@@ -266,6 +266,8 @@ pub(crate) fn read(text: &str, diags: &mut Diags, asf: &Asf, fps: f64, limit: us
                     motion.angle(joint, slot, deg, range, span);
                 }
                 Chan::Translation(i) => motion.translation(i, v * asf.scale),
+                // An ASF bone never stands apart from its parent: no links in Acclaim files.
+                Chan::Link { .. } => {}
                 Chan::Ignored => {}
             }
         }

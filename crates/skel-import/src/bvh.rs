@@ -46,6 +46,7 @@ struct Joint {
     offset: Option<DVec3>,
     channels: Vec<(Channel, Span)>,
     open: Span,
+    end_site: bool,
 }
 
 fn is_keyword(w: &str) -> bool {
@@ -221,6 +222,7 @@ pub(crate) fn read(
                     offset: None,
                     channels: Vec::new(),
                     open,
+                    end_site: false,
                 });
                 stack.push(joints.len() - 1);
             }
@@ -271,6 +273,7 @@ pub(crate) fn read(
                     offset: None,
                     channels: Vec::new(),
                     open,
+                    end_site: true,
                 });
                 stack.push(joints.len() - 1);
             }
@@ -495,6 +498,42 @@ pub(crate) fn read(
         }
     }
 
+    // A zero-length `End Site` (what `skelsim export` writes after a leaf, which keeps its
+    // name and axes as a JOINT) would be a second joint at the leaf's point: a zero-length
+    // segment. It says nothing, so it is dropped; the leaf is the chain's end.
+    let has_children: Vec<bool> = {
+        let mut has = vec![false; joints.len()];
+        for j in &joints {
+            if let Some(p) = j.parent {
+                has[p] = true;
+            }
+        }
+        has
+    };
+    let dropped = |(i, j): (usize, &Joint)| {
+        j.end_site
+            && !has_children[i]
+            && j.offset == Some(DVec3::ZERO)
+            && j.parent.is_some_and(|p| joints[p].parent.is_some())
+    };
+    if joints.iter().enumerate().any(dropped) {
+        let keep: Vec<bool> = joints.iter().enumerate().map(|e| !dropped(e)).collect();
+        let mut renumbered = vec![0; joints.len()];
+        let mut next = 0;
+        for (i, &k) in keep.iter().enumerate() {
+            renumbered[i] = next;
+            next += usize::from(k);
+        }
+        let mut i = 0;
+        joints.retain(|_| {
+            i += 1;
+            keep[i - 1]
+        });
+        for j in &mut joints {
+            j.parent = j.parent.map(|p| renumbered[p]);
+        }
+    }
+
     // The figure and each motion value's meaning.
     let mut figure = SrcFigure {
         notes: vec!["Biovision BVH.".to_string()],
@@ -505,6 +544,8 @@ pub(crate) fn read(
         ..SrcFigure::default()
     };
     let mut chans: Vec<Chan> = Vec::new();
+    // The root's dependents with position channels, and their rest offsets.
+    let mut links: Vec<(usize, DVec3)> = Vec::new();
     for (index, j) in joints.iter().enumerate() {
         let offset = j.offset.unwrap_or(DVec3::ZERO) * scale;
         let position = match j.parent {
@@ -528,6 +569,18 @@ pub(crate) fn read(
                 }
                 Channel::Skipped => chans.push(Chan::Ignored),
                 Channel::Position(i) if j.parent.is_none() => chans.push(Chan::Translation(i)),
+                // A dependent of the root: its link is not a bone, so it may move (the
+                // exporter writes the walk's pelvis list so). The channels stand for its
+                // OFFSET, in the root's turned axes.
+                Channel::Position(i) if j.parent.is_some_and(|p| joints[p].parent.is_none()) => {
+                    if links.last().is_none_or(|l| l.0 != index) {
+                        links.push((index, offset));
+                    }
+                    chans.push(Chan::Link {
+                        link: links.len() - 1,
+                        axis: i,
+                    });
+                }
                 Channel::Position(_) => {
                     diags.at(
                         Code::IgnoredChannel,
@@ -576,6 +629,7 @@ pub(crate) fn read(
             at,
             &figure,
             &chans,
+            &links,
             rest_body,
             scale,
             options,
@@ -594,6 +648,7 @@ fn read_motion<'t>(
     motion_word: Word<'t>,
     figure: &SrcFigure,
     chans: &[Chan],
+    links: &[(usize, DVec3)],
     rest_body: DVec3,
     scale: f64,
     options: &ImportOptions,
@@ -677,12 +732,15 @@ fn read_motion<'t>(
                 }
             }
             let fps = frame_time.map_or(30.0, |t| 1.0 / t);
-            motion = Some(Motion::new(
-                figure.joints.len(),
-                fps,
-                rest_body,
-                options.max_joint_frames,
-            ));
+            motion = Some(
+                Motion::new(
+                    figure.joints.len(),
+                    fps,
+                    rest_body,
+                    options.max_joint_frames,
+                )
+                .with_links(links),
+            );
             if let Some((n, _)) = declared {
                 // A frame takes at least two bytes a channel (`0 `): no more room than the
                 // rest of the text can fill, whatever the count says.
@@ -764,6 +822,7 @@ fn read_motion<'t>(
             rest_body,
             options.max_joint_frames,
         )
+        .with_links(links)
         .finish(diags, figure);
     };
     if let Some((n, span)) = declared {
@@ -846,6 +905,7 @@ fn read_frame<'t>(
                 m.angle(joint, slot, v, range, span);
             }
             Chan::Translation(i) => m.translation(i, v * scale),
+            Chan::Link { link, axis } => m.link(link, axis, v * scale),
             Chan::Ignored => {}
         }
     }

@@ -275,9 +275,20 @@ fn finish(
         frames.frames.reserve(motion.frames());
         let mut pose = skel_sim::Pose::default();
         let mut report = skel_sim::FkReport::default();
+        let k = motion.link_joints.len();
+        let mut links: Vec<(u32, glam::DVec3)> = motion
+            .link_joints
+            .iter()
+            .map(|&j| (j as u32, glam::DVec3::ZERO))
+            .collect();
         for (f, &body) in motion.body.iter().enumerate() {
             let angles = motion.angles.get(f * n..(f + 1) * n).unwrap_or(&[]);
-            processor.pose_from_angles_into(body, angles, &mut pose, &mut report);
+            if let Some(offsets) = motion.links.get(f * k..(f + 1) * k) {
+                for (link, &offset) in links.iter_mut().zip(offsets) {
+                    link.1 = offset;
+                }
+            }
+            processor.pose_from_angles_and_links_into(body, &links, angles, &mut pose, &mut report);
             frames.push_pose(&pose);
         }
         Some(frames)

@@ -26,6 +26,8 @@ pub(crate) struct Motion {
     /// The most joint-frames kept (frames × joints).
     limit: usize,
     out: SrcMotion,
+    /// The links' offsets in the rest pose: a link's value until a channel sets it.
+    rest_links: Vec<DVec3>,
     outside: HashMap<(usize, usize), Outside>,
 }
 
@@ -39,9 +41,20 @@ impl Motion {
                 fps,
                 body: Vec::new(),
                 angles: Vec::new(),
+                link_joints: Vec::new(),
+                links: Vec::new(),
             },
+            rest_links: Vec::new(),
             outside: HashMap::new(),
         }
+    }
+
+    /// The dependents of the root whose offsets the motion sets, with their rest offsets;
+    /// before the first frame.
+    pub fn with_links(mut self, links: &[(usize, DVec3)]) -> Motion {
+        self.out.link_joints = links.iter().map(|l| l.0).collect();
+        self.rest_links = links.iter().map(|l| l.1).collect();
+        self
     }
 
     /// Room for `frames` more frames (within the limit), so that the frames are not copied
@@ -52,6 +65,9 @@ impl Motion {
         let frames = frames.min(self.limit / joints);
         self.out.body.reserve(frames);
         self.out.angles.reserve(frames.saturating_mul(self.joints));
+        self.out
+            .links
+            .reserve(frames.saturating_mul(self.rest_links.len()));
     }
 
     pub fn frames(&self) -> usize {
@@ -69,10 +85,13 @@ impl Motion {
                 self.out.body.push(body);
                 let from = self.out.angles.len() - n;
                 self.out.angles.extend_from_within(from..);
+                let from = self.out.links.len() - self.rest_links.len();
+                self.out.links.extend_from_within(from..);
             }
             None => {
                 self.out.body.push(self.rest_body);
                 self.out.angles.resize(n, [0.0; 3]);
+                self.out.links.extend_from_slice(&self.rest_links);
             }
         }
         true
@@ -114,6 +133,14 @@ impl Motion {
     pub fn translation(&mut self, i: usize, value: f64) {
         if let Some(body) = self.out.body.last_mut() {
             body[i] = self.rest_body[i] + value;
+        }
+    }
+
+    /// Sets the `link`-th link's offset along axis `i` in the current frame.
+    pub fn link(&mut self, link: usize, i: usize, value: f64) {
+        let base = self.out.links.len() - self.rest_links.len();
+        if let Some(offset) = self.out.links.get_mut(base + link) {
+            offset[i] = value;
         }
     }
 

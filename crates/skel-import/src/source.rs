@@ -47,6 +47,12 @@ pub struct SrcMotion {
     pub body: Vec<DVec3>,
     /// `frames × joints` entries.
     pub angles: Vec<[f64; 3]>,
+    /// The dependents of the root that the motion moves relative to it (BVH position
+    /// channels on them: the top node's links are not bones), in joint order.
+    pub link_joints: Vec<usize>,
+    /// `frames × link_joints` entries: each one's offset from the root in the root's
+    /// turned axes (what `Processor::pose_from_angles_and_links_into` takes).
+    pub links: Vec<DVec3>,
 }
 
 /// What one value of a motion line is for.
@@ -60,7 +66,10 @@ pub(crate) enum Chan {
     },
     /// The body's position along x, y or z.
     Translation(usize),
-    /// Read and checked, then dropped (a translation of a joint other than the root).
+    /// A position of a dependent of the root, along x, y or z: the `link`-th of
+    /// [`SrcMotion::link_joints`].
+    Link { link: usize, axis: usize },
+    /// Read and checked, then dropped (a translation of a joint deeper in the tree).
     Ignored,
 }
 
