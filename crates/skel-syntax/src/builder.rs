@@ -554,8 +554,7 @@ impl<'a> CoordsBuilder<'a> {
     pub fn word(&mut self, kind: WordKind, l: usize, r: usize) {
         let span = self.sink.span(l, r);
         // Only the first `axis` starts the clause; a second is a word after the order.
-        if kind == WordKind::Name && self.axis.is_none() && &self.sink.text[l..r] == AXIS_KEYWORD
-        {
+        if kind == WordKind::Name && self.axis.is_none() && &self.sink.text[l..r] == AXIS_KEYWORD {
             self.axis = Some(self.tree.words.len() as u32);
         }
         self.tree.words.push(Word { span, kind });
