@@ -376,24 +376,13 @@ pub(crate) fn read(text: &str, diags: &mut Diags, options: &ImportOptions) -> As
                                     );
                                     root_order.push((Dof::Skipped, span));
                                 }
-                                Some(d) => {
-                                    if let Some(&(_, before)) =
-                                        root_order.iter().find(|(e, _)| *e == d)
-                                    {
-                                        diags.push(
-                                            Diagnostic::new(
-                                                Code::DuplicateDof,
-                                                format!("`{}` twice in the root's order", w.text),
-                                                Label::new(span, "second time"),
-                                            )
-                                            .with_secondary(before, "first here")
-                                            .with_help("list each channel once"),
-                                        );
-                                        root_order.push((Dof::Skipped, span));
-                                    } else {
-                                        root_order.push((d, span));
-                                    }
-                                }
+                                Some(d) => push_once(
+                                    diags,
+                                    &mut root_order,
+                                    (d, span),
+                                    format!("`{}` twice in the root's order", w.text),
+                                    "list each channel once",
+                                ),
                             }
                         }
                     }
@@ -570,24 +559,13 @@ pub(crate) fn read(text: &str, diags: &mut Diags, options: &ImportOptions) -> As
                                     );
                                     bone.dofs.push((Dof::Skipped, span));
                                 }
-                                Some(d) => {
-                                    if let Some(&(_, before)) =
-                                        bone.dofs.iter().find(|(e, _)| *e == d)
-                                    {
-                                        diags.push(
-                                            Diagnostic::new(
-                                                Code::DuplicateDof,
-                                                format!("`{}` twice in one bone's `dof`", w.text),
-                                                Label::new(span, "second time"),
-                                            )
-                                            .with_secondary(before, "first here")
-                                            .with_help("list each degree of freedom once"),
-                                        );
-                                        bone.dofs.push((Dof::Skipped, span));
-                                    } else {
-                                        bone.dofs.push((d, span));
-                                    }
-                                }
+                                Some(d) => push_once(
+                                    diags,
+                                    &mut bone.dofs,
+                                    (d, span),
+                                    format!("`{}` twice in one bone's `dof`", w.text),
+                                    "list each degree of freedom once",
+                                ),
                             }
                         }
                     }
@@ -1202,5 +1180,28 @@ fn finish_limits(diags: &mut Diags, reader: Option<LimitReader>, _bone: Option<&
             "opened here",
             "write each limit as `(low high)`",
         );
+    }
+}
+
+/// Appends a channel or degree of freedom to a root's order or a bone's `dof`; one already
+/// there is E0609 (`DuplicateDof`) and is kept as a skipped slot, so that the motion's values
+/// still line up.
+fn push_once(
+    diags: &mut Diags,
+    list: &mut Vec<(Dof, Span)>,
+    (dof, span): (Dof, Span),
+    message: String,
+    help: &str,
+) {
+    match list.iter().find(|(e, _)| *e == dof) {
+        Some(&(_, before)) => {
+            diags.push(
+                Diagnostic::new(Code::DuplicateDof, message, Label::new(span, "second time"))
+                    .with_secondary(before, "first here")
+                    .with_help(help),
+            );
+            list.push((Dof::Skipped, span));
+        }
+        None => list.push((dof, span)),
     }
 }
