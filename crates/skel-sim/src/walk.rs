@@ -1476,7 +1476,7 @@ pub static WALK: Spec = Spec {
     params: &[
         Param { name: "steps", kind: ParamKind::Number { min: 1.0, max: 10000.0 }, default: Default::Number(8.0), help: "how many steps" },
         Param { name: "distance", kind: ParamKind::Number { min: 0.0, max: 1.0e6 }, default: Default::Number(0.0), help: "how far to walk instead (figure units; 0: use steps)" },
-        Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: Default::Number(0.0), help: "step length (0: 0.76 × the leg length)" },
+        Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: Default::Number(0.0), help: "step length (0: 0.76 × the leg length, or the longest below it that the ankles' ranges allow)" },
         Param { name: "cadence", kind: ParamKind::Number { min: 0.0, max: 400.0 }, default: Default::Number(0.0), help: "steps per minute (0: from the stride, Boulic et al. 1990)" },
         Param { name: "fps", kind: ParamKind::Number { min: 1.0, max: 1000.0 }, default: Default::Number(30.0), help: "frames per second" },
         Param { name: "turn", kind: ParamKind::Number { min: -MAX_TURN, max: MAX_TURN }, default: Default::Number(0.0), help: "degrees to turn each step, + to the left (0: straight ahead)" },
@@ -1520,7 +1520,7 @@ pub static TRIPOD: Spec = Spec {
     params: &[
         Param { name: "steps", kind: ParamKind::Number { min: 1.0, max: 10000.0 }, default: Default::Number(8.0), help: "how many steps" },
         Param { name: "distance", kind: ParamKind::Number { min: 0.0, max: 1.0e6 }, default: Default::Number(0.0), help: "how far to walk instead (figure units; 0: use steps)" },
-        Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: Default::Number(0.0), help: "step length (0: 0.76 × the leg length)" },
+        Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: Default::Number(0.0), help: "step length (0: 0.76 × the leg length, or the longest below it that the ankles' ranges allow)" },
         Param { name: "cadence", kind: ParamKind::Number { min: 0.0, max: 400.0 }, default: Default::Number(0.0), help: "steps per minute (0: from the stride)" },
         Param { name: "fps", kind: ParamKind::Number { min: 1.0, max: 1000.0 }, default: Default::Number(30.0), help: "frames per second" },
         Param { name: "legs", kind: ParamKind::Joints(18), default: Default::Joints(DRAGON_LEGS), help: "six legs, hip knee ankle each: the first tripod, then the second" },
