@@ -448,6 +448,12 @@ fn message_format(format: MessageFormat, color: bool) -> Format {
     }
 }
 
+/// The format of diagnostics written to stderr: colour there when `--color` and the
+/// terminal allow it.
+fn stderr_format(format: MessageFormat, color: ColorChoice) -> Format {
+    message_format(format, colour(color, std::io::stderr().is_terminal()))
+}
+
 fn main() {
     let cli: Cli = skel::parse_args(normalise_tree_flag(std::env::args_os()));
     let code = match cli.command {
@@ -479,10 +485,7 @@ fn main() {
                 strict,
                 deny_warnings,
                 max_frames,
-                message_format: message_format(
-                    messages,
-                    colour(color, std::io::stderr().is_terminal()),
-                ),
+                message_format: stderr_format(messages, color),
                 progress: std::io::stderr().is_terminal(),
             };
             skel::sim::run(&command, &mut std::io::stderr().lock())
@@ -655,10 +658,7 @@ fn main() {
                 name,
                 scale,
                 amc_fps: fps,
-                message_format: message_format(
-                    messages,
-                    colour(color, std::io::stderr().is_terminal()),
-                ),
+                message_format: stderr_format(messages, color),
             };
             skel::import::run(&command, &mut std::io::stderr().lock())
         }
@@ -682,10 +682,7 @@ fn main() {
                     ExportArg::Glb => ExportFormat::Glb,
                 }),
                 output,
-                message_format: message_format(
-                    messages,
-                    colour(color, std::io::stderr().is_terminal()),
-                ),
+                message_format: stderr_format(messages, color),
             };
             skel::export::run(&command, &mut std::io::stderr().lock())
         }
