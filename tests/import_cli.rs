@@ -4,14 +4,11 @@
 mod common;
 use common::skelsim;
 use skel_sim::frames::read_frames;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-const MOCAP: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/mocap");
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/diagnostics");
 
-fn mocap(name: &str) -> PathBuf {
-    Path::new(MOCAP).join(name)
-}
+use skel_testkit::mocap_path as mocap;
 
 /// The text with every run of white space one space (the formatter aligns columns).
 fn words(text: &str) -> String {

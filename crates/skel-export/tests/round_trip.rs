@@ -1,5 +1,5 @@
 //! Round trips through the importer (`skel-import`): ASF → skel → BVH → skel with CMU subject
-//! 11's skeleton and walk (`../shared/data/mocap/`), and skel → BVH → skel with the bundled
+//! 11's skeleton and walk (`tests/data/mocap/`), and skel → BVH → skel with the bundled
 //! human. Joint positions agree frame by frame, and the re-imported figure keeps the names,
 //! the tree and the declared axes that BVH can carry.
 
@@ -13,11 +13,7 @@ use skel_import::{import_asf, import_bvh, ImportOptions, Imported, Input};
 use skel_model::{Figure, JointId};
 use skel_sim::frames::Frames;
 
-fn data(name: &str) -> String {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/mocap/");
-    let bytes = std::fs::read(format!("{path}{name}")).expect("the shared mocap data");
-    String::from_utf8(bytes).expect("UTF-8")
-}
+use skel_testkit::mocap_text as data;
 
 /// Exports as BVH and imports the BVH again.
 fn through_bvh(figure: &Figure, frames: &Frames) -> Imported {

@@ -22,10 +22,7 @@ use skel_import::{import_asf, import_bvh, parse_asf_amc, parse_bvh, ImportOption
 use std::hint::black_box;
 use std::time::Duration;
 
-fn data(name: &str) -> String {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/mocap/");
-    std::fs::read_to_string(format!("{path}{name}")).expect("the shared mocap data")
-}
+use skel_testkit::mocap_text as data;
 
 /// sinusoidal.bvh with its motion lines repeated until the file is at least `size` bytes.
 fn bvh_of_size(size: usize) -> (String, usize) {

@@ -1,4 +1,4 @@
-//! Importing the real files in `../shared/data/mocap/` (CMU subject 11, `11.asf` and
+//! Importing the real files in `tests/data/mocap/` (CMU subject 11, `11.asf` and
 //! `11_01.amc` with CRLF line endings, and `sinusoidal.bvh`), and checking the result
 //! against an **independent** reading of the same files written here: its own small ASF,
 //! AMC and BVH parsers and its own matrix forward kinematics (glam `DMat3`, not the
@@ -16,11 +16,7 @@ use skel_diagnostics::FileId;
 use skel_import::{import_asf, import_bvh, ImportOptions, Imported, Input};
 use std::collections::HashMap;
 
-fn data(name: &str) -> String {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/mocap/");
-    let bytes = std::fs::read(format!("{path}{name}")).expect("the shared mocap data");
-    String::from_utf8(bytes).expect("ASCII")
-}
+use skel_testkit::mocap_text as data;
 
 fn rot(axis: char, degrees: f64) -> DMat3 {
     let r = degrees.to_radians();

@@ -15,10 +15,7 @@ const AMC: FileId = FileId(1);
 const SKEL: FileId = FileId(2);
 const COORDS: FileId = FileId(3);
 
-fn data(name: &str) -> String {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/mocap/");
-    std::fs::read_to_string(format!("{path}{name}")).expect("the shared mocap data")
-}
+use skel_testkit::mocap_text as data;
 
 /// The header and first ten frames of 11_01.amc: every kind of line, quick to import.
 fn short_amc() -> String {
@@ -156,7 +153,7 @@ fn the_real_files_import_on_a_small_stack() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(skel_testkit::property_config(256))]
 
     #[test]
     fn mutated_asf(mutations in prop::collection::vec(mutation(FRAGMENTS), 1..8)) {

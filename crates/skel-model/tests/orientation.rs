@@ -30,6 +30,8 @@ const CLAUSE_CODES: [Code; 4] = [
 ];
 
 proptest! {
+    #![proptest_config(skel_testkit::property_config(256))]
+
     #[test]
     fn any_clause_is_checked_without_panic(words in prop::collection::vec(prop::sample::select(WORDS), 0..9)) {
         let coords = format!(

@@ -308,16 +308,8 @@ fn mutated_pair() -> impl Strategy<Value = (Vec<u8>, Vec<u8>)> {
         .prop_map(|(i, ms, mc)| (mutate(SKELETONS[i].1, &ms), mutate(COORD_FILES[i].1, &mc)))
 }
 
-fn config() -> ProptestConfig {
-    ProptestConfig {
-        cases: 256,
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    }
-}
-
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(skel_testkit::property_config(256))]
 
     #[test]
     fn random_bytes_check_and_print(skel in random_bytes(), coords in random_bytes()) {

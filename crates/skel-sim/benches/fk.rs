@@ -3,7 +3,7 @@
 //! kinematics of the same chain in the same run.
 //!
 //! Figures:
-//! 1. `cmu_11`: CMU subject 11 imported from the shared `11.asf` (30 bones, `body` for the
+//! 1. `cmu_11`: CMU subject 11 imported from the repository's `tests/data/mocap/11.asf` (30 bones, `body` for the
 //!    root, a leaf at each chain's end: 38 joints, 59 declared angles; see [`cmu_figure`]);
 //! 2. `human_53`: the bundled human, 53 joints.
 //!
@@ -29,15 +29,11 @@ use skel_sim::{FkReport, Pose, Processor};
 use std::hint::black_box;
 use std::time::Duration;
 
-/// CMU subject 11 (`11.asf` of the shared motion-capture samples) as `skelsim import`
+/// CMU subject 11 (`tests/data/mocap/11.asf`) as `skelsim import`
 /// writes it: `body` for the root, a joint per bone at the bone's start, a leaf at the end
 /// of each chain, initial orientations from the `axis` lines.
 fn cmu_figure() -> Figure {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/mocap/11.asf"
-    );
-    let asf = std::fs::read_to_string(path).expect("the CMU sample 11.asf");
+    let asf = skel_testkit::mocap_text("11.asf");
     let imported = skel_import::import_asf(
         skel_import::Input::new(&asf, FileId(0)),
         None,

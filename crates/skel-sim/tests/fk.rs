@@ -273,7 +273,7 @@ fn bends_and_fk_agree(mut sim: Processor, start: Option<u64>, sequence: &[Bend])
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(skel_testkit::property_config(64))]
 
     #[test]
     fn bends_and_fk_agree_on_the_human(sequence in bends(), start in any::<Option<u64>>()) {

@@ -50,7 +50,7 @@ fn check_and_run(script: &str) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(400))]
+    #![proptest_config(skel_testkit::property_config(400))]
 
     #[test]
     fn token_soup_never_panics(words in prop::collection::vec(prop::sample::select(WORDS), 0..60)) {

@@ -469,16 +469,8 @@ fn comments_are_trivia(text: &str, at: &[usize], comment: &str) -> Result<(), St
     Ok(())
 }
 
-fn config() -> ProptestConfig {
-    ProptestConfig {
-        cases: 384,
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    }
-}
-
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(skel_testkit::property_config(384))]
 
     /// (a) Arbitrary bytes, and bytes built from the language's pieces.
     #[test]

@@ -1,12 +1,37 @@
-//! Test support shared by the robustness tests of skel-syntax, skel-model and the programs:
-//! running a check on a small stack with a deadline, and mutating files byte-wise (the one
-//! mutation strategy: each caller passes its format's fragments). A dev-dependency only; the
-//! programs never link it.
+//! Test support shared by the crates' tests: the one configuration of every property test
+//! (a fixed seed, so the suite cannot fail by chance), running a check on a small stack with
+//! a deadline, mutating files byte-wise (the one mutation strategy: each caller passes its
+//! format's fragments), and the repository's motion-capture samples. A dev-dependency only;
+//! the programs never link it.
 
 use proptest::prelude::*;
 use proptest::sample::Index;
+use proptest::test_runner::{Config as ProptestConfig, RngSeed};
 use std::sync::mpsc;
 use std::time::Duration;
+
+/// The seed of every property test's random number generator in the normal suite.
+pub const PROPERTY_SEED: u64 = 0x5ee1_1982;
+
+/// The configuration of every property test in the workspace (`proptest_config`): `cases`
+/// cases from a fixed seed ([`PROPERTY_SEED`]), so that `cargo test` and CI run the same
+/// cases every time and a submission never fails by chance.
+///
+/// `scripts/soak.sh` explores further through the environment: `PROPTEST_RNG_SEED` (any
+/// seed) and `PROPTEST_CASES` (more cases) override both. A failure it finds is persisted
+/// by proptest to the test's `*.proptest-regressions` file beside it, which is committed and
+/// replayed first by every later run (docs/testing.md).
+pub fn property_config(cases: u32) -> ProptestConfig {
+    let from_env = |name: &str| std::env::var(name).ok().filter(|v| !v.is_empty());
+    let mut config = ProptestConfig::default();
+    config.cases = from_env("PROPTEST_CASES")
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(cases);
+    if from_env("PROPTEST_RNG_SEED").is_none() {
+        config.rng_seed = RngSeed::Fixed(PROPERTY_SEED);
+    }
+    config
+}
 
 /// Runs `f` in a thread with a `stack`-byte stack; fails if it panics, overflows or exceeds
 /// `deadline` (a hung thread is left behind, and the test fails instead of hanging).
@@ -129,4 +154,22 @@ pub fn mutate(text: &str, mutations: &[Mutation]) -> Vec<u8> {
         apply(&mut bytes, m);
     }
     bytes
+}
+
+/// The repository's motion-capture samples, `tests/data/mocap/` (CMU subject 11's `11.asf`
+/// and `11_01.amc`, `sinusoidal.bvh`; their sources and CMU's terms are in its README). Every
+/// test and benchmark reads them from here, so a clone stands alone.
+pub const MOCAP_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/mocap");
+
+/// The path of the motion-capture sample `name` (in [`MOCAP_DIR`]).
+pub fn mocap_path(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(MOCAP_DIR).join(name)
+}
+
+/// The text of the motion-capture sample `name` (in [`MOCAP_DIR`]), byte for byte (the AMC
+/// keeps its CRLF line endings).
+pub fn mocap_text(name: &str) -> String {
+    let path = mocap_path(name);
+    std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("the motion-capture sample {}: {e}", path.display()))
 }
