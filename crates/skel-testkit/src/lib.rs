@@ -23,14 +23,17 @@ pub const PROPERTY_SEED: u64 = 0x5ee1_1982;
 /// replayed first by every later run (docs/testing.md).
 pub fn property_config(cases: u32) -> ProptestConfig {
     let from_env = |name: &str| std::env::var(name).ok().filter(|v| !v.is_empty());
-    let mut config = ProptestConfig::default();
-    config.cases = from_env("PROPTEST_CASES")
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(cases);
-    if from_env("PROPTEST_RNG_SEED").is_none() {
-        config.rng_seed = RngSeed::Fixed(PROPERTY_SEED);
+    let default = ProptestConfig::default();
+    ProptestConfig {
+        cases: from_env("PROPTEST_CASES")
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(cases),
+        rng_seed: match from_env("PROPTEST_RNG_SEED") {
+            Some(_) => default.rng_seed,
+            None => RngSeed::Fixed(PROPERTY_SEED),
+        },
+        ..default
     }
-    config
 }
 
 /// Runs `f` in a thread with a `stack`-byte stack; fails if it panics, overflows or exceeds
@@ -172,4 +175,22 @@ pub fn mocap_text(name: &str) -> String {
     let path = mocap_path(name);
     std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("the motion-capture sample {}: {e}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The suite's property tests draw the same cases on every run (unless soak.sh asks).
+    #[test]
+    fn the_property_configuration_is_fixed() {
+        if std::env::var_os("PROPTEST_RNG_SEED").is_some() {
+            return;
+        }
+        let config = property_config(10);
+        assert_eq!(config.rng_seed, RngSeed::Fixed(PROPERTY_SEED));
+        if std::env::var_os("PROPTEST_CASES").is_none() {
+            assert_eq!(config.cases, 10);
+        }
+    }
 }
