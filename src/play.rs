@@ -4,7 +4,7 @@
 
 use crate::exit;
 use crate::files::{read, write_atomically};
-use skel_sim::frames::read_frames;
+use skel_frames::read_frames;
 use std::io::{Read, Write};
 use std::net::{TcpListener, TcpStream};
 use std::path::{Path, PathBuf};

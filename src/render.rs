@@ -3,11 +3,11 @@
 
 use crate::exit;
 use crate::files::{read, write_atomically};
+use skel_frames::{read_frames, Frames};
 use skel_render::raster;
 use skel_render::scene::{Layout, Renderer};
 use skel_render::{Style, View};
 use skel_report::SourceMap;
-use skel_sim::frames::{read_frames, Frames};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -54,32 +54,43 @@ pub struct RenderCommand {
 pub fn load_frames(input: &Path) -> Result<Frames, (i32, String)> {
     let is_json = input.extension().is_some_and(|e| e == "json");
     if is_json || (input.as_os_str() == "-") {
-        let bytes = read(input).map_err(|e| {
-            (
-                exit::USAGE_OR_IO,
-                format!("cannot read `{}`: {e}", input.display()),
-            )
-        })?;
-        let text = String::from_utf8(bytes).map_err(|_| {
-            (
-                exit::PROBLEMS,
-                format!("`{}` is not UTF-8 text", input.display()),
-            )
-        })?;
-        let frames = read_frames(&text).map_err(|e| {
-            (
-                exit::PROBLEMS,
-                format!("`{}` is not a valid frames file: {e}", input.display()),
-            )
-        })?;
-        if frames.frames.is_empty() {
-            return Err((
-                exit::PROBLEMS,
-                format!("`{}` has no frames", input.display()),
-            ));
-        }
-        return Ok(frames);
+        return read_frames_file(input);
     }
+    figure_frames(input)
+}
+
+/// Reads a frames file (`-`: standard input); `Err` is an exit code and a message that
+/// names the file (and, for bad JSON, the line and column).
+pub fn read_frames_file(input: &Path) -> Result<Frames, (i32, String)> {
+    let bytes = read(input).map_err(|e| {
+        (
+            exit::USAGE_OR_IO,
+            format!("cannot read `{}`: {e}", input.display()),
+        )
+    })?;
+    let text = String::from_utf8(bytes).map_err(|_| {
+        (
+            exit::PROBLEMS,
+            format!("`{}` is not UTF-8 text", input.display()),
+        )
+    })?;
+    let frames = read_frames(&text).map_err(|e| {
+        (
+            exit::PROBLEMS,
+            format!("`{}` is not a valid frames file: {e}", input.display()),
+        )
+    })?;
+    if frames.frames.is_empty() {
+        return Err((
+            exit::PROBLEMS,
+            format!("`{}` has no frames", input.display()),
+        ));
+    }
+    Ok(frames)
+}
+
+/// A figure's initial pose as one frame.
+fn figure_frames(input: &Path) -> Result<Frames, (i32, String)> {
     let mut map = SourceMap::new();
     let loaded =
         crate::sim::load_figure(&mut map, input, None).map_err(|m| (exit::USAGE_OR_IO, m))?;

@@ -4,9 +4,9 @@
 use crate::exit;
 use crate::files::{read, AtomicFile, COORDS_EXT};
 use skel_diagnostics::{Diagnostic, Severity};
+use skel_frames::{CsvFrames, JsonFrames};
 use skel_model::Checked;
 use skel_report::{Format, SourceMap};
-use skel_sim::frames::{CsvFrames, JsonFrames};
 use skel_sim::{FrameSink, Processor, Program, RunOptions, ScriptOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -31,7 +31,7 @@ fn the_initial_pose_as_bvh() {
 fn frames_as_bvh_gltf_and_glb() {
     let dir = tempfile::tempdir().unwrap();
     let frames = kneebend(dir.path());
-    let count = skel_sim::frames::read_frames(&std::fs::read_to_string(&frames).unwrap())
+    let count = skel_frames::read_frames(&std::fs::read_to_string(&frames).unwrap())
         .unwrap()
         .frames
         .len();

@@ -3,7 +3,7 @@
 
 mod common;
 use common::skelsim;
-use skel_sim::frames::read_frames;
+use skel_frames::read_frames;
 use std::path::Path;
 
 const SKELETONS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/skeletons");

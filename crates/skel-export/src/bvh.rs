@@ -21,9 +21,9 @@
 
 use crate::Motion;
 use glam::{DQuat, DVec3};
+use skel_frames::rotation;
+use skel_frames::rotation::UNDECLARED_TOLERANCE;
 use skel_model::{AngleRange, Axis, AxisDecl, AxisSet, JointId};
-use skel_sim::processor::UNDECLARED_TOLERANCE;
-use skel_sim::rotation;
 use std::fmt::Write;
 
 /// One BVH channel.

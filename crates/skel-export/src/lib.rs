@@ -4,7 +4,7 @@
 //! skel notion maps to them and why.
 //!
 //! Invariants:
-//! - Above `skel-model` (the figure) and `skel-sim` (the frames, the rotation helpers), below
+//! - Above `skel-model` (the figure) and `skel-frames` (the frames, the rotation helpers), below
 //!   the command line. The library takes a figure and frames and returns bytes; it does no
 //!   I/O.
 //! - One path for every figure: motion is taken from the frames' orientation quaternions, as

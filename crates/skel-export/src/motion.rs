@@ -2,8 +2,8 @@
 //! it, with every joint's rotation away from the initial pose.
 
 use glam::{DQuat, DVec3};
+use skel_frames::Frames;
 use skel_model::{Figure, JointId};
-use skel_sim::frames::Frames;
 use std::fmt;
 
 /// The frame rate recorded for a figure exported without frames (`skelsim run`'s default).
@@ -215,7 +215,7 @@ fn unit(q: DQuat) -> Option<DQuat> {
 
 /// Checks that frames list the figure's joints: same names, order, parents and axes.
 fn check_joints(figure: &Figure, frames: &Frames) -> Result<(), ExportError> {
-    let infos = skel_sim::frames::joint_infos(figure);
+    let infos = skel_frames::joint_infos(figure);
     if frames.joints.len() != infos.len() {
         return Err(ExportError::NotThisFigure(format!(
             "the frames have {} joints and the figure {}",

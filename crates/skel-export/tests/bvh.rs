@@ -7,8 +7,8 @@ mod common;
 use common::*;
 use glam::{DQuat, DVec3};
 use skel_export::{bvh, Motion};
+use skel_frames::Frames;
 use skel_model::{Figure, JointId};
-use skel_sim::frames::Frames;
 
 /// A BVH file as `bvh_anim` reads it, with its motion values also read at full precision
 /// (`bvh_anim` keeps 32-bit floats).

@@ -9,8 +9,8 @@ use common::*;
 use glam::{DMat4, DQuat, DVec3};
 use gltf_json as json;
 use skel_export::{gltf, Motion};
+use skel_frames::Frames;
 use skel_model::Figure;
-use skel_sim::frames::Frames;
 
 /// A document and its buffer.
 struct Doc {

@@ -9,9 +9,9 @@ use common::*;
 use glam::DVec3;
 use skel_diagnostics::FileId;
 use skel_export::{bvh, Motion};
+use skel_frames::Frames;
 use skel_import::{import_asf, import_bvh, ImportOptions, Imported, Input};
 use skel_model::{Figure, JointId};
-use skel_sim::frames::Frames;
 
 use skel_testkit::mocap_text as data;
 

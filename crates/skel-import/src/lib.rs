@@ -40,8 +40,8 @@ mod write;
 
 use diags::Diags;
 use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
+use skel_frames::Frames;
 use skel_model::Figure;
-use skel_sim::frames::Frames;
 use skel_sim::Processor;
 pub use source::SrcMotion;
 

@@ -11,7 +11,7 @@ use std::collections::HashMap;
 
 /// How far past a limit an angle may be before it counts as outside, in degrees: the
 /// movement processor's tolerance for rounding.
-const LIMIT_TOLERANCE: f64 = skel_sim::processor::UNDECLARED_TOLERANCE;
+const LIMIT_TOLERANCE: f64 = skel_frames::rotation::UNDECLARED_TOLERANCE;
 
 struct Outside {
     count: usize,

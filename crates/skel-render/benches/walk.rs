@@ -6,10 +6,10 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use skel_diagnostics::FileId;
+use skel_frames::Frames;
 use skel_render::raster;
 use skel_render::scene::{Layout, Renderer};
 use skel_render::{Style, View};
-use skel_sim::frames::Frames;
 use skel_sim::motor::MotorRun;
 use skel_sim::{check_moves, run_program, Op, Pose, Processor, RunOptions, ScriptOptions};
 

@@ -4,7 +4,7 @@
 //! as SVG (still and animated).
 //!
 //! Invariants:
-//! - Reads frames (`skel_sim::frames::Frames`), never the movement processor's state: what
+//! - Reads frames (`skel_frames::Frames`), never the movement processor's state: what
 //!   is drawn is what a frames file says.
 //! - A [`scene::Picture`] is plain data (2-D primitives in pixels); every back end draws the
 //!   same picture, so they agree.

@@ -5,7 +5,7 @@
 
 use crate::camera::{Bounds, Camera, View};
 use glam::{DVec2, DVec3};
-use skel_sim::frames::Frames;
+use skel_frames::Frames;
 
 /// A colour with opacity.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -3,10 +3,10 @@
 //! test compares a rendered frame with a stored one, within a tolerance.
 
 use skel_diagnostics::FileId;
+use skel_frames::Frames;
 use skel_render::raster;
 use skel_render::scene::{render_parts, segments, Layout};
 use skel_render::{render_frame, render_trace, Style, View};
-use skel_sim::frames::Frames;
 use skel_sim::{check_moves, run_program, Pose, Processor, RunOptions, ScriptOptions};
 
 const HUMAN_SKEL: &str = include_str!("../../../skeletons/human.skel");

@@ -1,7 +1,7 @@
 //! The movement processor (section 3 of Zeltzer 1982): a figure's current state, the single
 //! write primitive `bend` (bends about a proximal joint, pivots about distal ones, global
 //! bends and pivots of `body`), movement scripts checked against a figure, motor programs
-//! and the frames they produce.
+//! and the frames they produce (as `skel-frames`' [`Pose`]s, to a [`FrameSink`]).
 //!
 //! Invariants:
 //! - Built on `skel-model`'s checked [`skel_model::Figure`]; knows nothing of files,
@@ -26,7 +26,8 @@
 //! ```
 
 pub mod processor;
-pub mod rotation;
+/// What a joint's angles mean: the frames format's convention, in `skel-frames`.
+pub use skel_frames::rotation;
 
 pub use processor::{
     AngleIssue, AngleIssueKind, FkReport, Limit, LimitKind, Outcome, Pose, Processor, Refusal,
@@ -39,7 +40,6 @@ pub mod walk;
 
 pub use run::{run_program, FrameSink, RunOptions};
 pub use script::{check_script, Op, Program, ScriptOptions};
-pub mod frames;
 
 use skel_diagnostics::{Diagnostic, FileId};
 

@@ -30,9 +30,8 @@ use skel_model::{AngleRange, Axis, AxisSet, Figure, JointId, NO_PARENT};
 /// How many requests pass between two repairs of rounding drift (see [`Processor::repair`]).
 const REPAIR_EVERY: u32 = 1024;
 
-/// The largest turn about an undeclared axis that counts as none, in degrees: rounding, not
-/// motion.
-pub const UNDECLARED_TOLERANCE: f64 = 1e-6;
+pub use skel_frames::rotation::UNDECLARED_TOLERANCE;
+pub use skel_frames::Pose;
 
 /// A request to the primitive: turn `joint` by `degrees` about its declared `axis`, about
 /// itself (`about` empty: a bend) or about the pivot joints `about` (a pivot).
@@ -191,16 +190,6 @@ impl AngleIssue {
             _ => 0.0,
         }
     }
-}
-
-/// A pose: every joint's position, axes and angles.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Pose {
-    pub positions: Vec<DVec3>,
-    /// Local to global rotation of each joint's axes.
-    pub frames: Vec<DQuat>,
-    /// Angles about the declared axes, in declaration order, in degrees.
-    pub angles: Vec<[f64; 3]>,
 }
 
 /// The movement processor for one figure.

@@ -11,23 +11,11 @@
 //! refused request moves nothing; the run goes on, so that one run reports every problem.
 
 use crate::motor::MotorRun;
-use crate::processor::{Limit, LimitKind, Outcome, Pose, Processor, Refusal, Request};
+use crate::processor::{Limit, LimitKind, Outcome, Processor, Refusal, Request};
 use crate::script::{Op, Program};
 use skel_diagnostics::{Code, Diagnostic, Label, Severity, Span};
+pub use skel_frames::FrameSink;
 use std::collections::HashMap;
-
-/// Receives the frames of a run, in order.
-pub trait FrameSink {
-    fn frame(&mut self, pose: &Pose) -> std::io::Result<()>;
-}
-
-/// Keeps every frame in memory.
-impl FrameSink for Vec<Pose> {
-    fn frame(&mut self, pose: &Pose) -> std::io::Result<()> {
-        self.push(pose.clone());
-        Ok(())
-    }
-}
 
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RunOptions {

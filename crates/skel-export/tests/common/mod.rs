@@ -5,10 +5,10 @@
 
 use glam::{DQuat, DVec3};
 use skel_diagnostics::FileId;
+use skel_frames::rotation;
+use skel_frames::Frames;
 use skel_model::Figure;
 use skel_model::JointId;
-use skel_sim::frames::Frames;
-use skel_sim::rotation;
 use skel_sim::{check_moves, run_program, Pose, Processor, RunOptions, ScriptOptions};
 
 /// A bundled figure, checked clean.

@@ -14,6 +14,10 @@
 use glam::{DMat3, DQuat, DVec3};
 use skel_model::{Axis, AxisSet};
 
+/// The largest turn about an undeclared axis that counts as none, in degrees: rounding, not
+/// motion.
+pub const UNDECLARED_TOLERANCE: f64 = 1e-6;
+
 /// The unit vector of an axis.
 pub fn unit(axis: Axis) -> DVec3 {
     match axis {

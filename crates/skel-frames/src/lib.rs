@@ -1,12 +1,44 @@
-//! The frame sequence a run produces, as files other programs read: the versioned JSON form
-//! (`skel-frames` version 1, documented in `docs/movement.md`) and CSV. Both are written
-//! frame by frame as the run makes them; the JSON form can be read back.
+//! The frames format: a figure's poses over time, as the movement processor makes them and
+//! every other program reads them. The versioned JSON form (`skel-frames` version 1,
+//! documented in `docs/movement.md`) and CSV, both written frame by frame as a run makes
+//! them; the JSON form can be read back. [`rotation`] says what a joint's angles mean: how
+//! they compose into its rotation, and how a rotation decomposes into them.
+//!
+//! Invariants:
+//! - Data only: knows the checked [`skel_model::Figure`] (for the joints' names, parents and
+//!   axes), never the movement processor. The renderer and the exporters depend on this
+//!   crate, not on `skel-sim`.
+//! - No I/O of its own: writers take any [`std::io::Write`], the reader takes text.
 
-use crate::processor::Pose;
-use crate::run::FrameSink;
+pub mod rotation;
+
+use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
 use skel_model::Figure;
 use std::io::Write;
+
+/// A pose: every joint's position, axes and angles.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Pose {
+    pub positions: Vec<DVec3>,
+    /// Local to global rotation of each joint's axes.
+    pub frames: Vec<DQuat>,
+    /// Angles about the declared axes, in declaration order, in degrees.
+    pub angles: Vec<[f64; 3]>,
+}
+
+/// Receives the frames of a run, in order.
+pub trait FrameSink {
+    fn frame(&mut self, pose: &Pose) -> std::io::Result<()>;
+}
+
+/// Keeps every frame in memory.
+impl FrameSink for Vec<Pose> {
+    fn frame(&mut self, pose: &Pose) -> std::io::Result<()> {
+        self.push(pose.clone());
+        Ok(())
+    }
+}
 
 /// The value of the `format` field.
 pub const FORMAT: &str = "skel-frames";
