@@ -8,7 +8,8 @@ use crate::numbers;
 use crate::options::FormatOptions;
 use crate::printer::{classify, CommentIndex, Printer, Sep};
 use crate::skeleton::colon_after;
-use skel_syntax::tree::{CoordsTree, WordKind};
+use skel_syntax::token::WordKind;
+use skel_syntax::tree::CoordsTree;
 
 pub(crate) fn format(
     text: &str,

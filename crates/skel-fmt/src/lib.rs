@@ -27,8 +27,8 @@ pub use numbers::canonical as canonical_number;
 pub use options::{FormatOptions, MAX_INDENT_LEVELS};
 
 use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
-use skel_syntax::lexer::Comment;
-use skel_syntax::tree::{CoordsTree, NodeId, NodeKind, SkelTree, TopItem, Word, WordKind};
+use skel_syntax::token::{Comment, WordKind};
+use skel_syntax::tree::{CoordsTree, NodeId, NodeKind, SkelTree, TopItem, Word};
 
 /// Which language a text is in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

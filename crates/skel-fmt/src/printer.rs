@@ -13,7 +13,7 @@
 //! which is what makes the formatter idempotent.
 
 use crate::options::FormatOptions;
-use skel_syntax::lexer::Comment;
+use skel_syntax::token::Comment;
 
 /// What goes before a token.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -17,9 +17,8 @@ use crate::align::{self, Align, Pads, Row, Rows};
 use crate::numbers;
 use crate::options::FormatOptions;
 use crate::printer::{classify, CommentIndex, Printer, Sep, SPACE};
-use skel_syntax::tree::{
-    CompoundParts, Decl, LimbParts, NodeId, NodeKind, SkelTree, TopItem, WordKind,
-};
+use skel_syntax::token::WordKind;
+use skel_syntax::tree::{CompoundParts, Decl, LimbParts, NodeId, NodeKind, SkelTree, TopItem};
 
 /// Where each construct landed in the output, for range formatting; empty (and the setters
 /// do nothing) when no range is asked for.

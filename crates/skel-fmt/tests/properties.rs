@@ -26,7 +26,8 @@ use skel_diagnostics::FileId;
 mod common;
 use common::{comments, coords_meaning, skeleton_meaning};
 use skel_fmt::{FileKind, FormatOptions};
-use skel_syntax::lexer::{Lexer, Tok};
+use skel_syntax::lexer::Lexer;
+use skel_syntax::token::Tok;
 
 /// A token or comment of a generated file, with what it is.
 #[derive(Clone, Debug)]

@@ -13,7 +13,7 @@ use skel_diagnostics::Diagnostic;
 use skel_model::{AngleRange, Axis, Figure};
 use skel_sim::motor::{self, ParamKind, Spec};
 use skel_syntax::moves::{MovesTree, Stmt, StmtKind};
-use skel_syntax::tree::WordKind;
+use skel_syntax::token::WordKind;
 use std::fmt::Write;
 use std::sync::Arc;
 

@@ -4,7 +4,8 @@
 use crate::{Analysis, Side};
 use skel_diagnostics::FileId;
 use skel_syntax::builder::AXIS_KEYWORD;
-use skel_syntax::lexer::{Lexer, Tok};
+use skel_syntax::lexer::Lexer;
+use skel_syntax::token::Tok;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TokenKind {

@@ -9,7 +9,7 @@ use crate::names;
 use crate::names::{Found, SymbolTable};
 use crate::suggest::Suggester;
 use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
-use skel_syntax::lexer::BadKind;
+use skel_syntax::token::{BadKind, WordKind};
 use skel_syntax::tree::*;
 
 /// [`Checker::joint_of`] of a symbol no joint has placed yet.

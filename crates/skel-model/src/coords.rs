@@ -4,8 +4,8 @@
 use crate::figure::{Axis, Figure, JointId, NO_PARENT};
 use crate::suggest::Suggester;
 use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
-use skel_syntax::lexer::BadKind;
-use skel_syntax::tree::{CoordsTree, WordKind};
+use skel_syntax::token::{BadKind, WordKind};
+use skel_syntax::tree::CoordsTree;
 
 /// How many joints without coordinates get a diagnostic each before the rest are summarised.
 const MISSING_REPORTED: usize = 50;

@@ -12,7 +12,8 @@ use skel_diagnostics::{Code, Diagnostic, Label, Span};
 use skel_model::suggest::Suggester;
 use skel_model::{Axis, Figure, JointId};
 use skel_syntax::moves::{MovesTree, Stmt, StmtKind};
-use skel_syntax::tree::{Word, WordKind};
+use skel_syntax::token::WordKind;
+use skel_syntax::tree::Word;
 
 /// Blocks nest at most this deep.
 pub const MAX_DEPTH: usize = 64;

@@ -7,7 +7,8 @@
 //! opener, its children stay on the stack and the enclosing construct adopts them, which keeps
 //! as much of the figure as possible for the checker.
 
-use crate::lexer::{self, BadKind, CompoundPart, Tok};
+use crate::lexer::{self, CompoundPart};
+use crate::token::{BadKind, Tok, WordKind};
 use crate::tree::*;
 use lalrpop_util::{ErrorRecovery, ParseError};
 use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
@@ -128,8 +129,8 @@ pub struct SkelBuilder<'a> {
 }
 
 impl<'a> SkelBuilder<'a> {
-    /// Marks `recoveries` so that the lexer created next for this parse merges constructs
-    /// into single tokens, which this builder's grammar accepts (see [`lexer::PARSER_DRIVEN`]).
+    /// A builder for the skeleton grammar, whose lexer merges constructs into single tokens
+    /// ([`lexer::Lexer::merging`], with the same `recoveries` and `merged`).
     ///
     /// The tree is built in `recycled`'s arrays, emptied first: a caller that parses again
     /// and again (an editor, a benchmark) keeps their memory instead of faulting in fresh
@@ -141,7 +142,6 @@ impl<'a> SkelBuilder<'a> {
         recycled: SkelTree,
         merged: &'a std::cell::RefCell<lexer::MergedCompounds>,
     ) -> SkelBuilder<'a> {
-        recoveries.set(recoveries.get() | lexer::PARSER_DRIVEN);
         let mut tree = recycled;
         tree.file = file;
         tree.decls.clear();

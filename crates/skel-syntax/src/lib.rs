@@ -19,8 +19,11 @@
 //! ```
 
 pub mod builder;
+#[cfg(test)]
+mod differential_tests;
 pub mod lexer;
 pub mod moves;
+pub mod token;
 pub mod tree;
 
 use builder::{CoordsBuilder, SkelBuilder};
@@ -67,13 +70,36 @@ pub fn parse_skeleton(text: &str, file: FileId) -> ParsedSkeleton {
 /// [`parse_skeleton`], building the tree in the arrays of `recycled` (a tree from an earlier
 /// parse, say), which it empties first: the same tree and diagnostics, without fresh memory
 /// for a caller that parses again and again.
-pub fn parse_skeleton_in(text: &str, file: FileId, mut recycled: SkelTree) -> ParsedSkeleton {
+pub fn parse_skeleton_in(text: &str, file: FileId, recycled: SkelTree) -> ParsedSkeleton {
+    parse_skeleton_lexed(text, file, recycled, Lexing::Merged)
+}
+
+/// How the skeleton parser's lexer hands over its tokens.
+#[derive(Clone, Copy, Debug)]
+enum Lexing {
+    /// Well-formed constructs merged into one token each ([`Lexer::merging`]): the fast path.
+    Merged,
+    /// Every token on its own ([`Lexer::new`]): the reference the fast path must agree with
+    /// (the crate's differential test).
+    #[cfg(test)]
+    TokenByToken,
+}
+
+fn parse_skeleton_lexed(
+    text: &str,
+    file: FileId,
+    mut recycled: SkelTree,
+    lexing: Lexing,
+) -> ParsedSkeleton {
     let recoveries = std::cell::Cell::new(0);
     let merged = std::cell::RefCell::new(lexer::MergedCompounds::default());
     let comments = std::mem::take(&mut recycled.comments);
     let mut builder = SkelBuilder::new(text, file, &recoveries, recycled, &merged);
-    let mut lexer = Lexer::new(text, file, &recoveries);
-    lexer.merged = Some(&merged);
+    let mut lexer = match lexing {
+        Lexing::Merged => Lexer::merging(text, file, &recoveries, &merged),
+        #[cfg(test)]
+        Lexing::TokenByToken => Lexer::new(text, file, &recoveries),
+    };
     lexer.comments = comments;
     lexer.comments.clear();
     let result = generated::skeleton::FileParser::new().parse(&mut builder, lexer.by_ref());

@@ -8,8 +8,9 @@
 //! Every block (`repeat`, `together`) still open at the end of the file is closed there by a
 //! zero-width `end`, with one diagnostic, as the skeleton lexer does for `begin`.
 
-use crate::lexer::{BadKind, Comment, Lexer, Tok};
-use crate::tree::{Word, WordKind};
+use crate::lexer::Lexer;
+use crate::token::{BadKind, Comment, Tok, WordKind};
+use crate::tree::Word;
 use lalrpop_util::{ErrorRecovery, ParseError};
 use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
 

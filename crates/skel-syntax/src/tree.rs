@@ -4,7 +4,7 @@
 //! of any depth is built, walked and dropped without recursion (a 100 000-level nesting must
 //! not overflow the stack anywhere), and a million-joint file costs a handful of allocations.
 
-use crate::lexer::{BadKind, Comment};
+use crate::token::{BadKind, Comment, WordKind};
 use skel_diagnostics::{FileId, Span};
 
 /// Index of a [`Node`] in [`SkelTree::nodes`].
@@ -16,7 +16,7 @@ const BEGIN_LEN: u32 = "begin".len() as u32;
 const END_LEN: u32 = "end".len() as u32;
 
 /// A `.skel` file as parsed: declarations, the description's nodes, comments.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct SkelTree {
     pub file: FileId,
     /// Every declaration, wherever it stood, in source order.
@@ -121,13 +121,6 @@ pub struct Decl {
 pub struct Word {
     pub span: Span,
     pub kind: WordKind,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum WordKind {
-    Name,
-    Number,
-    Bad(BadKind),
 }
 
 /// A node of the description part.

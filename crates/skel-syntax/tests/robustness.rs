@@ -10,7 +10,8 @@
 use proptest::prelude::*;
 use proptest::sample::Index;
 use skel_diagnostics::{Diagnostic, FileId, Span};
-use skel_syntax::lexer::{Lexer, Tok};
+use skel_syntax::lexer::Lexer;
+use skel_syntax::token::Tok;
 use skel_syntax::tree::{CompoundParts, LimbParts, NodeKind, NO_HEAD};
 use skel_syntax::{decode, parse_coords, parse_skeleton, ParsedCoords, ParsedSkeleton};
 use skel_testkit::{fragment, mutate, mutation};

@@ -13,67 +13,19 @@
 //!   token, as yacc's own grammar lexes `C_IDENTIFIER`. That keeps both grammars LR(1) and
 //!   lets a declaration whose `;` is missing end where the next declaration begins.
 //!
-//! For speed, a lexer that feeds the skeleton parser (and only such a lexer, see
-//! `PARSER_DRIVEN`) also merges well-formed constructs into one token each: a run of whole
-//! declarations `NAME : WORD* ;` ([`Tok::Decls`]), a whole compound `begin NAME ... end`
-//! of names, limbs and compounds ([`Tok::Compound`]: in a correct skeleton, the whole
-//! description), and a limb of names only `( NAME+ )` ([`Tok::Limb`]). The table-driven
-//! parser spends most of its time on its shift/reduce steps, several per token; the builder
-//! builds a merged construct in a plain loop, with the same calls in the same order as the
-//! grammar's actions token by token. The grammar accepts a merged token exactly where its
-//! first token (the label, `begin`, `(`) starts the same construct, and nothing inside a
-//! well-formed construct can cause an error, so trees and diagnostics are the same as token
-//! by token (see `Lexer::may_merge` for the one subtlety). Every other user of the lexer
-//! sees the plain token stream.
+//! For speed, a lexer made with [`Lexer::merging`] (the skeleton parser's, and only it) also
+//! merges well-formed constructs into one token each ([`merge`]). A lexer made with
+//! [`Lexer::new`] gives every other user the plain token stream.
 
-use crate::tree::WordKind;
+mod merge;
+
+pub(crate) use merge::{
+    compound_part, label_at, merged_decl_words, merged_limb_names, CompoundPart, MergedCompounds,
+};
+
+use crate::token::{BadKind, Comment, Tok};
 use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
-
-/// A token kind. Token text is recovered from spans; no token owns a string.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Tok {
-    Begin,
-    End,
-    LParen,
-    RParen,
-    Colon,
-    Semi,
-    /// `NAME :`. The payload is the byte offset where the name ends.
-    Label(u32),
-    Name,
-    Number,
-    Bad(BadKind),
-    /// Whole declarations `NAME : WORD* ;`, one or more, from the first name to the last
-    /// `;`: only for the skeleton parser (see the module documentation).
-    Decls,
-    /// A whole compound `begin NAME ITEM* end` whose items are names, limbs and compounds,
-    /// from `begin` to `end`: only for the skeleton parser.
-    Compound,
-    /// A whole limb of names only, `( NAME+ )`, from `(` to `)`: only for the skeleton parser.
-    Limb,
-}
-
-/// Set in the recovery counter a parse's builder and lexer share (see
-/// [`crate::builder::SkelBuilder`]) to tell the lexer that the skeleton parser consumes its
-/// tokens, so that it may merge constructs. The counter is in the other bits. The builder is
-/// created first and sets it; a lexer created on its own (by a formatter, a test) has a
-/// counter without it and never merges.
-pub(crate) const PARSER_DRIVEN: u32 = 1 << 31;
-
-/// Why a [`Tok::Bad`] token is bad.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BadKind {
-    /// One character that can start no token (`@`, a NUL byte, `U+FFFD`).
-    Char,
-    /// A word that is neither a name nor a number.
-    Word,
-}
-
-/// A comment, `/*` to `*/` inclusive.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Comment {
-    pub span: Span,
-}
+use std::cell::{Cell, RefCell};
 
 /// An opener the lexer saw: used to report unbalanced `begin`/`end` and parentheses
 /// precisely, whatever the parser's error recovery threw away.
@@ -104,56 +56,22 @@ pub struct Lexer<'a> {
     at_eof: bool,
     /// Error recoveries so far, counted by the parser's actions; past
     /// [`MAX_RECOVERIES`] the lexer ends the input early (see [`Lexer::stopped_at`]).
-    recoveries: &'a std::cell::Cell<u32>,
+    recoveries: &'a Cell<u32>,
     /// Where the lexer stopped because of too many syntax errors.
     pub stopped_at: Option<usize>,
     /// Whether `begin`/`end` and parentheses are structure (in skeletons) or mere stray
     /// tokens (in coordinate files), which need no closing at the end of the file.
     pub structural: bool,
-    /// Whether the skeleton parser consumes the tokens, so constructs may be merged
-    /// ([`PARSER_DRIVEN`]).
-    merge: bool,
+    /// Where [`Lexer::merge_compound`] leaves the tokens of each merged compound for the
+    /// builder, which then need not read them again. `Some` exactly in a lexer made with
+    /// [`Lexer::merging`], which merges constructs; `None` in one that never does.
+    merged: Option<&'a RefCell<MergedCompounds>>,
     /// No compound starting before this offset is tried for merging: an enclosing one was
     /// found not well-formed here (see [`Lexer::merge_compound`]).
     merge_compounds_from: usize,
     /// The open compounds (`false`) and limbs (`true`) while [`Lexer::merge_compound`] looks
     /// ahead, kept to reuse its memory.
     frames: Vec<bool>,
-    /// Where [`Lexer::merge_compound`] leaves the tokens of each merged compound for the
-    /// builder, which then need not read them again. No compound is merged without it.
-    pub(crate) merged: Option<&'a std::cell::RefCell<MergedCompounds>>,
-}
-
-/// The tokens of the merged compounds ([`Tok::Compound`]) of one parse, as the lexer found
-/// them, for the builder: the lexer checks a compound token by token before merging it, and
-/// so knows where each token is.
-#[derive(Debug, Default)]
-pub(crate) struct MergedCompounds {
-    /// `start..end` of every token of every merged compound, in order: `begin`, its head,
-    /// names, `(`, `)`, `end`.
-    tokens: Vec<(u32, u32)>,
-    /// For each merged compound, in order: where its `begin` is and where its tokens start
-    /// in `tokens`.
-    compounds: Vec<(u32, u32)>,
-    /// The first compound the builder has not read (the parser may drop a merged token in
-    /// error recovery, and the builder then never asks for it).
-    next: usize,
-}
-
-impl MergedCompounds {
-    /// The tokens of the merged compound whose `begin` is at `at`.
-    pub(crate) fn tokens_of(&mut self, at: usize) -> &[(u32, u32)] {
-        while self.compounds[self.next].0 as usize != at {
-            self.next += 1;
-        }
-        let start = self.compounds[self.next].1 as usize;
-        self.next += 1;
-        let end = self
-            .compounds
-            .get(self.next)
-            .map_or(self.tokens.len(), |c| c.1 as usize);
-        &self.tokens[start..end]
-    }
 }
 
 /// How many syntax errors the parser recovers from before the rest of a file is skipped.
@@ -163,12 +81,15 @@ impl MergedCompounds {
 pub const MAX_RECOVERIES: u32 = 1000;
 
 impl<'a> Lexer<'a> {
-    pub fn new(text: &'a str, file: FileId, recoveries: &'a std::cell::Cell<u32>) -> Lexer<'a> {
+    /// A lexer of the plain token stream, for any consumer: the coordinate and script
+    /// parsers, the formatter's checks, the editor's highlighting, tests. `recoveries` is the
+    /// count of error recoveries the parser's actions make (zero and never touched, for a
+    /// consumer that is not a parser); past [`MAX_RECOVERIES`] the lexer ends the input.
+    pub fn new(text: &'a str, file: FileId, recoveries: &'a Cell<u32>) -> Lexer<'a> {
         Lexer {
-            merge: recoveries.get() & PARSER_DRIVEN != 0,
+            merged: None,
             merge_compounds_from: 0,
             frames: Vec::new(),
-            merged: None,
             unclosed: Vec::new(),
             at_eof: false,
             recoveries,
@@ -182,6 +103,21 @@ impl<'a> Lexer<'a> {
             comments: Vec::new(),
             diagnostics: Vec::new(),
             open: Vec::new(),
+        }
+    }
+
+    /// The skeleton parser's lexer: [`Lexer::new`], and it merges well-formed constructs into
+    /// one token each ([`merge`]), which only the skeleton grammar accepts. Each merged
+    /// compound's tokens go to `merged`, where the parse's builder reads them.
+    pub(crate) fn merging(
+        text: &'a str,
+        file: FileId,
+        recoveries: &'a Cell<u32>,
+        merged: &'a RefCell<MergedCompounds>,
+    ) -> Lexer<'a> {
+        Lexer {
+            merged: Some(merged),
+            ..Lexer::new(text, file, recoveries)
         }
     }
 
@@ -323,248 +259,7 @@ impl<'a> Lexer<'a> {
 
     /// Error recoveries so far.
     fn recoveries(&self) -> u32 {
-        self.recoveries.get() & !PARSER_DRIVEN
-    }
-
-    /// Whether the next token may be a merged one. Besides the parser consuming the tokens,
-    /// this needs the recovery count two below [`MAX_RECOVERIES`]: token by token, the lexer
-    /// would check the count before each token of the construct, and the construct's first
-    /// token may cost one recovery (say, a `(` directly inside a limb) after which the lexer
-    /// would stop inside the construct; merged, it would stop after it.
-    fn may_merge(&self) -> bool {
-        self.merge && self.recoveries() + 2 <= MAX_RECOVERIES
-    }
-
-    /// Called just after a label: if a whole declaration follows, up to its `;`, moves past
-    /// it and returns its end. Otherwise returns `None` with the lexer as it was (the
-    /// comments the look-ahead read are forgotten, to be read again).
-    ///
-    /// Words need not be told apart here (the builder classifies them), so this skips every
-    /// byte that can neither end a declaration nor start a comment or a keyword, and looks
-    /// closer only at those ([`DECL_STOP`]).
-    fn merge_decl(&mut self) -> Option<usize> {
-        let (pos, comments, diagnostics) = (self.pos, self.comments.len(), self.diagnostics.len());
-        let bytes = self.bytes;
-        let mut at = self.pos;
-        loop {
-            while bytes.get(at).is_some_and(|&b| !DECL_STOP[b as usize]) {
-                at += 1;
-            }
-            let Some(&b) = bytes.get(at) else { break };
-            match b {
-                b';' => {
-                    self.pos = at + 1;
-                    return Some(self.pos);
-                }
-                // Not a word: the declaration ends without `;`, or a `:` makes a label.
-                b'(' | b')' | b':' => break,
-                b'/' if bytes.get(at + 1) == Some(&b'*') => {
-                    self.pos = at;
-                    self.comment();
-                    at = self.pos;
-                }
-                b'/' => at += 1,
-                // Inside a word (`at` > 0: the label comes first), or a word that may be a keyword.
-                b'b' | b'e' if is_word_byte(bytes[at - 1]) => at += 1,
-                b'b' | b'e' if bytes[at - 1] < 0x80 => match word_end(self.text, at) {
-                    (_, true) => break,
-                    (end, false) => at = end,
-                },
-                // Non-ASCII: Unicode white space and letters, the careful way.
-                _ => {
-                    self.pos = pos;
-                    self.comments.truncate(comments);
-                    self.diagnostics.truncate(diagnostics);
-                    return self.merge_decl_word_by_word();
-                }
-            }
-        }
-        self.pos = pos;
-        self.comments.truncate(comments);
-        self.diagnostics.truncate(diagnostics);
-        None
-    }
-
-    /// [`Lexer::merge_decl`] a token at a time, for declarations with non-ASCII text.
-    #[cold]
-    fn merge_decl_word_by_word(&mut self) -> Option<usize> {
-        let (pos, comments, diagnostics) = (self.pos, self.comments.len(), self.diagnostics.len());
-        loop {
-            self.skip_trivia();
-            let Some(&b) = self.bytes.get(self.pos) else {
-                break;
-            };
-            match b {
-                b';' => {
-                    self.pos += 1;
-                    return Some(self.pos);
-                }
-                // Not a word: the declaration ends without `;`, or a `:` makes a label.
-                b'(' | b')' | b':' => break,
-                // Where the words end is all that matters here; the builder classifies them.
-                _ if starts_word(self.text, self.pos) => match word_end(self.text, self.pos) {
-                    (_, true) => break,
-                    (end, false) => self.pos = end,
-                },
-                _ => self.pos += char_at(self.text, self.pos).len_utf8(),
-            }
-        }
-        self.pos = pos;
-        self.comments.truncate(comments);
-        self.diagnostics.truncate(diagnostics);
-        None
-    }
-
-    /// Called just after a label: like [`Lexer::merge_decl`], and then takes the whole
-    /// declarations that follow too, if any.
-    fn merge_decls(&mut self) -> Option<usize> {
-        let mut end = self.merge_decl()?;
-        loop {
-            let (comments, diagnostics) = (self.comments.len(), self.diagnostics.len());
-            self.skip_trivia();
-            if !self.label_follows() || self.merge_decl().is_none() {
-                // The run ends with the last whole declaration.
-                self.pos = end;
-                self.comments.truncate(comments);
-                self.diagnostics.truncate(diagnostics);
-                return Some(end);
-            }
-            end = self.pos;
-        }
-    }
-
-    /// If a label `NAME :` is at `self.pos`, moves past it.
-    fn label_follows(&mut self) -> bool {
-        if !starts_word(self.text, self.pos) {
-            return false;
-        }
-        let (name_end, Tok::Name) = scan_word(self.text, self.pos) else {
-            return false;
-        };
-        self.pos = name_end;
-        self.skip_trivia();
-        if self.bytes.get(self.pos) != Some(&b':') {
-            return false;
-        }
-        self.pos += 1;
-        true
-    }
-
-    /// Called just after a `begin`: if a whole compound follows, a name and then names, limbs
-    /// of names and compounds, and compounds, up to the matching `end`, moves past it and
-    /// returns its end. Otherwise `None`, with the lexer as it was.
-    fn merge_compound(&mut self, begin: usize) -> Option<usize> {
-        if begin < self.merge_compounds_from {
-            return None;
-        }
-        let merged = self.merged?;
-        let mut merged = merged.borrow_mut();
-        let mark = merged.tokens.len();
-        merged.tokens.push((begin as u32, begin as u32 + 5));
-        let (pos, comments, diagnostics) = (self.pos, self.comments.len(), self.diagnostics.len());
-        let mut frames = std::mem::take(&mut self.frames);
-        frames.clear();
-        frames.push(false);
-        let end = self.well_formed_compound(&mut frames, &mut merged.tokens);
-        self.frames = frames;
-        match end {
-            Some(_) => merged.compounds.push((begin as u32, mark as u32)),
-            None => merged.tokens.truncate(mark),
-        }
-        if end.is_none() {
-            // The compounds inside this one that start before where it failed are not tried:
-            // those still open there fail there too, and not trying the others keeps the
-            // look-ahead linear in the input (each byte is looked at once).
-            self.merge_compounds_from = self.pos.max(pos);
-            self.pos = pos;
-            self.comments.truncate(comments);
-            self.diagnostics.truncate(diagnostics);
-        }
-        end
-    }
-
-    /// The look-ahead of [`Lexer::merge_compound`], after its `begin`: stops where the
-    /// compound ends or at the first token that would not be its head, an item of a compound
-    /// (a name, `(`, `begin`, `end`) or a link of a limb (a name, `begin`, `)`).
-    /// A `:` stops it too, so no name here is a label.
-    /// Each token's `start..end` goes to `tokens`.
-    fn well_formed_compound(
-        &mut self,
-        frames: &mut Vec<bool>,
-        tokens: &mut Vec<(u32, u32)>,
-    ) -> Option<usize> {
-        let mut head = true; // a name must follow `begin`
-        loop {
-            self.skip_trivia();
-            let &b = self.bytes.get(self.pos)?;
-            let in_limb = *frames.last()?;
-            let at = self.pos as u32;
-            match b {
-                b'(' if !in_limb && !head => {
-                    frames.push(true);
-                    tokens.push((at, at + 1));
-                }
-                b')' if in_limb => {
-                    frames.pop();
-                    tokens.push((at, at + 1));
-                }
-                _ if starts_word(self.text, self.pos) => {
-                    let (end, tok) = scan_word(self.text, self.pos);
-                    tokens.push((at, end as u32));
-                    match tok {
-                        Tok::Name => {}
-                        Tok::Begin if !head => {
-                            frames.push(false);
-                            head = true;
-                            self.pos = end;
-                            continue;
-                        }
-                        Tok::End if !in_limb && !head => {
-                            frames.pop();
-                            if frames.is_empty() {
-                                self.pos = end;
-                                return Some(end);
-                            }
-                        }
-                        _ => return None,
-                    }
-                    head = false;
-                    self.pos = end;
-                    continue;
-                }
-                _ => return None,
-            }
-            self.pos += 1;
-        }
-    }
-
-    /// Called just after a `(`: if names (not labels) and a `)` follow, moves past the `)`
-    /// and returns its end; otherwise `None`, with the lexer as it was.
-    fn merge_limb(&mut self) -> Option<usize> {
-        let (pos, comments, diagnostics) = (self.pos, self.comments.len(), self.diagnostics.len());
-        let mut names = 0;
-        loop {
-            self.skip_trivia();
-            let Some(&b) = self.bytes.get(self.pos) else {
-                break;
-            };
-            if b == b')' && names > 0 {
-                self.pos += 1;
-                return Some(self.pos);
-            }
-            if !starts_word(self.text, self.pos) {
-                break;
-            }
-            match scan_word(self.text, self.pos) {
-                (end, Tok::Name) => self.pos = end,
-                _ => break,
-            }
-            names += 1;
-        }
-        self.pos = pos;
-        self.comments.truncate(comments);
-        self.diagnostics.truncate(diagnostics);
-        None
+        self.recoveries.get()
     }
 }
 
@@ -647,18 +342,6 @@ const DIGIT: u8 = 2;
 const SIGN: u8 = 4; // `.`, `+`, `-`: in numbers and malformed words, never in names
 const WORD: u8 = LETTER | DIGIT | SIGN;
 const SPACE: u8 = 8; // ASCII white space
-
-/// The bytes [`Lexer::merge_decl`] stops at: `;`, the bytes no declaration holds (`(`, `)`,
-/// `:`), those that may start a comment (`/`) or a keyword (`b`, `e`), and non-ASCII ones.
-static DECL_STOP: [bool; 256] = {
-    let mut table = [false; 256];
-    let mut b = 0;
-    while b < 256 {
-        table[b] = b >= 0x80 || matches!(b as u8, b';' | b'(' | b')' | b':' | b'/' | b'b' | b'e');
-        b += 1;
-    }
-    table
-};
 
 static CLASS: [u8; 256] = {
     let mut table = [0u8; 256];
@@ -845,120 +528,6 @@ pub(crate) fn skip_trivia_silently(text: &str, mut at: usize) -> usize {
             _ => return at,
         }
     }
-}
-
-/// Where the label at `at` of a merged declaration ([`Tok::Decls`]) ends: the end of its
-/// name and of its `:`.
-pub(crate) fn label_at(text: &str, at: usize) -> (usize, usize) {
-    let (name_end, _) = word_end(text, at);
-    let colon = skip_trivia_silently(text, name_end);
-    debug_assert_eq!(text.as_bytes()[colon], b':');
-    (name_end, colon + 1)
-}
-
-/// The words of a merged declaration ([`Tok::Decls`]) from `from` (the end of its `:`), each
-/// with its kind as the token-by-token lexer would give it. Returns where its `;` is.
-pub(crate) fn merged_decl_words(
-    text: &str,
-    from: usize,
-    mut word: impl FnMut(WordKind, usize, usize),
-) -> usize {
-    let bytes = text.as_bytes();
-    let mut at = from;
-    loop {
-        let class = CLASS[bytes[at] as usize];
-        if class == SPACE {
-            at += 1;
-            continue;
-        }
-        if class & WORD != 0 {
-            // The common case, an ASCII word: scanned and classified in one pass.
-            let start = at;
-            let mut seen = 0;
-            while CLASS[bytes[at] as usize] & WORD != 0 {
-                seen |= CLASS[bytes[at] as usize];
-                at += 1;
-            }
-            if bytes[at] < 0x80 {
-                word(
-                    word_kind(classify_ascii(&bytes[start..at], seen)),
-                    start,
-                    at,
-                );
-                continue;
-            }
-            at = start;
-        }
-        // Comments, characters that start no token, non-ASCII text: as the lexer reads them.
-        at = skip_trivia_silently(text, at);
-        if bytes[at] == b';' {
-            return at;
-        }
-        let (end, tok) = word_or_bad_char(text, at);
-        word(word_kind(tok), at, end);
-        at = end;
-    }
-}
-
-/// The kind of a declaration's word.
-fn word_kind(tok: Tok) -> WordKind {
-    match tok {
-        Tok::Name => WordKind::Name,
-        Tok::Number => WordKind::Number,
-        Tok::Bad(kind) => WordKind::Bad(kind),
-        // The lexer merges no declaration with other tokens.
-        _ => unreachable!("a merged declaration holds words only"),
-    }
-}
-
-/// The names of a merged limb ([`Tok::Limb`]) between `from` (the end of its `(`) and `to`
-/// (its `)`).
-pub(crate) fn merged_limb_names(
-    text: &str,
-    from: usize,
-    to: usize,
-    mut name: impl FnMut(usize, usize),
-) {
-    let mut at = skip_trivia_silently(text, from);
-    while at < to {
-        let (end, _) = word_end(text, at);
-        name(at, end);
-        at = skip_trivia_silently(text, end);
-    }
-}
-
-/// A token of a merged compound ([`Tok::Compound`]), as the builder reads it.
-pub(crate) enum CompoundPart {
-    /// `begin` at `.0..(.1)`, its head at `.2..(.3)`.
-    Begin(usize, usize, usize, usize),
-    End(usize, usize),
-    LParen(usize),
-    RParen(usize),
-    Name(usize, usize),
-}
-
-/// The next token of a merged compound, from `tokens` (as [`MergedCompounds`] keeps them:
-/// names, `(`, `)`, `begin NAME` and `end` only), and the tokens after it.
-pub(crate) fn compound_part<'t>(
-    text: &str,
-    tokens: &'t [(u32, u32)],
-) -> (CompoundPart, &'t [(u32, u32)]) {
-    let (start, end) = (tokens[0].0 as usize, tokens[0].1 as usize);
-    let word = &text.as_bytes()[start..end];
-    let part = match word {
-        b"(" => CompoundPart::LParen(start),
-        b")" => CompoundPart::RParen(start),
-        b"begin" => {
-            let (hl, hr) = tokens[1];
-            return (
-                CompoundPart::Begin(start, end, hl as usize, hr as usize),
-                &tokens[2..],
-            );
-        }
-        b"end" => CompoundPart::End(start, end),
-        _ => CompoundPart::Name(start, end),
-    };
-    (part, &tokens[1..])
 }
 
 /// `[+-]?(digits(.digits*)?|.digits)`: signed integers and decimals, no exponent.
