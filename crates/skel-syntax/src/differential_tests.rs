@@ -5,13 +5,13 @@
 //! the recovery limit just before, inside and after a construct that merges (the one
 //! subtlety, `Lexer::may_merge`).
 //!
-//! The random cases run from a fixed seed, so the suite cannot flake; a failure prints its
-//! input.
+//! The random cases run from the workspace's fixed seed (`skel_testkit::property_config`),
+//! so the suite cannot flake; a failure prints its input.
 
 use crate::lexer::MAX_RECOVERIES;
 use crate::{parse_skeleton_lexed, Lexing, ParsedSkeleton};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use proptest::test_runner::TestRunner;
 use skel_diagnostics::FileId;
 
 const FILE: FileId = FileId(1);
@@ -40,22 +40,14 @@ fn agree(text: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// The same sequence of cases on every run.
-fn runner(cases: u32) -> TestRunner {
-    let config = Config {
-        cases,
-        failure_persistence: None,
-        ..Config::default()
-    };
-    let seed: [u8; 32] = *b"skel merged tokens vs one by one";
-    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &seed))
-}
-
+/// The workspace's property-test configuration (a fixed seed: the same cases every run) for
+/// `cases` cases, run over `strategy`.
 fn run<S: Strategy>(cases: u32, strategy: S, check: impl Fn(S::Value) -> Result<(), TestCaseError>)
 where
     S::Value: std::fmt::Debug,
 {
-    if let Err(failure) = runner(cases).run(&strategy, check) {
+    let mut runner = TestRunner::new(skel_testkit::property_config(cases));
+    if let Err(failure) = runner.run(&strategy, check) {
         panic!("{failure}");
     }
 }
