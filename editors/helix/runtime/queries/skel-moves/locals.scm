@@ -1,0 +1,5 @@
+; Made from editors/tree-sitter/moves/queries/locals.scm by editors/tree-sitter/sync-queries.py for Helix: edit that file, then run the script.
+
+(script) @local.scope
+
+(joint) @local.reference

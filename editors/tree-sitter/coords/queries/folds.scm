@@ -1,0 +1,3 @@
+; Folds of coordinate files (.coords): comments that span lines.
+
+(comment) @fold

@@ -1,0 +1,7 @@
+; Folds of skeletons (.skel): compounds, limbs and comments that span lines.
+
+[
+  (compound)
+  (limb)
+  (comment)
+] @fold
