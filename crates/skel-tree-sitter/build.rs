@@ -31,6 +31,9 @@ fn main() {
         }
     }
     for file in ["scanner.h", "unicode.h"] {
-        println!("cargo:rerun-if-changed={}", root.join("common").join(file).display());
+        println!(
+            "cargo:rerun-if-changed={}",
+            root.join("common").join(file).display()
+        );
     }
 }

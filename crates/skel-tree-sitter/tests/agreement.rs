@@ -132,7 +132,10 @@ fn skel_outline(grammar: Grammar, text: &str) -> Outline {
                     NodeKind::Compound { .. } => {
                         push(node.span, "compound");
                         let parts = tree.compound(id as u32).expect("a compound");
-                        push(parts.head.expect("a clean file's compound has a head"), "head");
+                        push(
+                            parts.head.expect("a clean file's compound has a head"),
+                            "head",
+                        );
                     }
                 }
             }
@@ -144,7 +147,11 @@ fn skel_outline(grammar: Grammar, text: &str) -> Outline {
                 push(entry.name, "joint");
                 for (i, word) in tree.entry_words(entry).iter().enumerate() {
                     let at = entry.words.0 + i as u32;
-                    let what = if entry.axis == Some(at) { "axis" } else { word_class(word.kind) };
+                    let what = if entry.axis == Some(at) {
+                        "axis"
+                    } else {
+                        word_class(word.kind)
+                    };
                     push(word.span, what);
                 }
             }
@@ -216,8 +223,21 @@ fn tree_sitter_outline(grammar: Grammar, text: &str) -> Outline {
 
 fn kind_name(kind: &str) -> &'static str {
     const KINDS: &[&str] = &[
-        "declaration", "compound", "limb", "joint", "head", "entry", "name", "number", "invalid",
-        "request", "frame", "reset", "repeat", "together", "call",
+        "declaration",
+        "compound",
+        "limb",
+        "joint",
+        "head",
+        "entry",
+        "name",
+        "number",
+        "invalid",
+        "request",
+        "frame",
+        "reset",
+        "repeat",
+        "together",
+        "call",
     ];
     KINDS.iter().find(|k| **k == kind).expect("a listed kind")
 }
@@ -268,10 +288,17 @@ fn every_file_in_the_repository_gets_the_same_verdict_and_the_same_tree() {
     for grammar in Grammar::ALL {
         for clean in [true, false] {
             let n = counts.get(&(grammar.name(), clean)).copied().unwrap_or(0);
-            assert!(n > 0, "no {} file with clean = {clean}: {counts:?}", grammar.name());
+            assert!(
+                n > 0,
+                "no {} file with clean = {clean}: {counts:?}",
+                grammar.name()
+            );
         }
     }
-    eprintln!("{} files, (language, clean) counts: {counts:?}", files.len());
+    eprintln!(
+        "{} files, (language, clean) counts: {counts:?}",
+        files.len()
+    );
 }
 
 // ---- Mutations of them ----
@@ -279,11 +306,57 @@ fn every_file_in_the_repository_gets_the_same_verdict_and_the_same_tree() {
 /// Pieces the mutations insert: every token kind of the three languages, well-formed and
 /// not, and the characters on which the lexers' rules turn.
 const FRAGMENTS: &[&str] = &[
-    "begin", "end", "body", "(", ")", ":", ";", "x", "y", "z", "-150", "0", "12.5", ".5", "5.",
-    "+5", "1.2.3", "4x", "a-b", "_", "/*", "*/", "/* c */", "/", "*", "@", "\0", "é", "٣", "²",
-    "\u{3000}", "\u{85}", "\u{FFFD}", "→", "\r\n", "\n", "\t", "axis", "axis 0 0 20 XYZ", "l_knee:",
-    "bend", "pivot", "about", "over", "over 10", "repeat 2\n", "together\n", "frame", "reset",
-    "end\n", "kneebend depth 30",
+    "begin",
+    "end",
+    "body",
+    "(",
+    ")",
+    ":",
+    ";",
+    "x",
+    "y",
+    "z",
+    "-150",
+    "0",
+    "12.5",
+    ".5",
+    "5.",
+    "+5",
+    "1.2.3",
+    "4x",
+    "a-b",
+    "_",
+    "/*",
+    "*/",
+    "/* c */",
+    "/",
+    "*",
+    "@",
+    "\0",
+    "é",
+    "٣",
+    "²",
+    "\u{3000}",
+    "\u{85}",
+    "\u{FFFD}",
+    "→",
+    "\r\n",
+    "\n",
+    "\t",
+    "axis",
+    "axis 0 0 20 XYZ",
+    "l_knee:",
+    "bend",
+    "pivot",
+    "about",
+    "over",
+    "over 10",
+    "repeat 2\n",
+    "together\n",
+    "frame",
+    "reset",
+    "end\n",
+    "kneebend depth 30",
 ];
 
 /// Mutated repository files of `grammar`, with a fixed seed: the verdicts agree on each.
@@ -395,7 +468,11 @@ const CORNERS: &[(Grammar, &str, bool)] = &[
     (Grammar::Moves, "bend a b c d 1", true),
     (Grammar::Moves, "bend a x @", true),
     (Grammar::Moves, "bend a x 3x over 2.5.1", true),
-    (Grammar::Moves, "pivot body about l_ankle r_ankle x 10 over 5", true),
+    (
+        Grammar::Moves,
+        "pivot body about l_ankle r_ankle x 10 over 5",
+        true,
+    ),
     (Grammar::Moves, "pivot body about 10", false),
     (Grammar::Moves, "bend about x 1", false),
     (Grammar::Moves, "bend a x 1 over", false),
@@ -409,9 +486,17 @@ const CORNERS: &[(Grammar, &str, bool)] = &[
     (Grammar::Moves, "repeat\nend", false),
     (Grammar::Moves, "repeat 2\nbend a x 1 end", false),
     (Grammar::Moves, "repeat 2\nbend a x 1\n", false),
-    (Grammar::Moves, "together over 4\n together\n reset\n end\nend", true),
+    (
+        Grammar::Moves,
+        "together over 4\n together\n reset\n end\nend",
+        true,
+    ),
     (Grammar::Moves, "together 4\nend", false),
-    (Grammar::Moves, "kneebend depth 30 lean 5 ankles a b over 20", true),
+    (
+        Grammar::Moves,
+        "kneebend depth 30 lean 5 ankles a b over 20",
+        true,
+    ),
     (Grammar::Moves, "kneebend over 20 depth 3", false),
     (Grammar::Moves, "walk", true),
     (Grammar::Moves, "end", false),

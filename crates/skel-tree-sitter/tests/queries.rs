@@ -28,7 +28,10 @@ fn query_files() -> Vec<(PathBuf, Grammar)> {
             Grammar::Moves => "skel-moves",
         };
         for folder in [
-            editors().join("tree-sitter").join(grammar.folder()).join("queries"),
+            editors()
+                .join("tree-sitter")
+                .join(grammar.folder())
+                .join("queries"),
             editors().join("neovim/queries").join(grammar.name()),
             editors().join("helix/runtime/queries").join(helix_and_zed),
             editors().join("zed/languages").join(helix_and_zed),
@@ -57,7 +60,8 @@ fn every_query_of_every_editor_compiles_against_its_grammar() {
         }
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
-    assert!(files.len() >= 3 * (4 + 4 + 3 + 4), "{} query files", files.len());
+    // The grammars' 4 each, Neovim's 4, Helix's 3, Zed's 3 or 4.
+    assert!(files.len() >= 44, "{} query files", files.len());
 }
 
 /// One assertion: at `position`, a capture `name` holds the token (or, `negative`, none does).
@@ -141,7 +145,7 @@ fn check_file(grammar: Grammar, query: &Query, path: &Path) -> Vec<String> {
     let mut captures: Vec<(String, Point, Point)> = Vec::new();
     let mut matches = cursor.matches(query, tree.root_node(), source.as_bytes());
     while let Some(m) = matches.next() {
-        for capture in m.captures {
+        for capture in m.captures() {
             let name = query.capture_names()[capture.index as usize].to_string();
             let node = capture.node;
             captures.push((name, node.start_position(), node.end_position()));
@@ -199,10 +203,16 @@ fn a_wrong_assertion_fails() {
     let dir = std::env::temp_dir().join(format!("skel-tree-sitter-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("wrong.skel");
-    std::fs::write(&path, "begin body\n/*    ^ indent.branch */\nend\n/* <- !indent.branch */\n")
-        .unwrap();
-    let query = Query::new(&grammar.language(), "(compound \"end\" @indent.branch) @indent.begin")
-        .unwrap();
+    std::fs::write(
+        &path,
+        "begin body\n/*    ^ indent.branch */\nend\n/* <- !indent.branch */\n",
+    )
+    .unwrap();
+    let query = Query::new(
+        &grammar.language(),
+        "(compound \"end\" @indent.branch) @indent.begin",
+    )
+    .unwrap();
     let failures = check_file(grammar, &query, &path);
     std::fs::remove_dir_all(&dir).ok();
     assert_eq!(failures.len(), 2, "{failures:?}");

@@ -51,9 +51,24 @@ fn expected_header() -> String {
          #ifndef SKEL_TREE_SITTER_UNICODE_H\n#define SKEL_TREE_SITTER_UNICODE_H\n\n\
          #include <stdint.h>\n\n"
     );
-    table(&mut out, "skel_alphabetic", "char::is_alphabetic", char::is_alphabetic);
-    table(&mut out, "skel_numeric", "char::is_numeric", char::is_numeric);
-    table(&mut out, "skel_white_space", "char::is_whitespace", char::is_whitespace);
+    table(
+        &mut out,
+        "skel_alphabetic",
+        "char::is_alphabetic",
+        char::is_alphabetic,
+    );
+    table(
+        &mut out,
+        "skel_numeric",
+        "char::is_numeric",
+        char::is_numeric,
+    );
+    table(
+        &mut out,
+        "skel_white_space",
+        "char::is_whitespace",
+        char::is_whitespace,
+    );
     out.push_str("#endif\n");
     out
 }
@@ -80,7 +95,11 @@ fn the_scanner_tables_are_rusts_character_classes() {
 #[test]
 fn the_ranges_hold_what_rust_says() {
     let alphabetic = ranges(char::is_alphabetic);
-    let holds = |c: char| alphabetic.iter().any(|&(a, b)| a <= c as u32 && c as u32 <= b);
+    let holds = |c: char| {
+        alphabetic
+            .iter()
+            .any(|&(a, b)| a <= c as u32 && c as u32 <= b)
+    };
     for c in ['a', 'Z', 'é', 'ß', 'Ж', '中', 'ª'] {
         assert!(holds(c), "{c:?} is alphabetic");
     }
