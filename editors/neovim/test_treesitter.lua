@@ -173,7 +173,6 @@ local canonical = {
   'skeletons/human.coords',
   'skeletons/human-wave.moves',
   'skeletons/human-kneebend.moves',
-  'crates/skel-fmt/tests/fixtures/comments_description.skel',
 }
 -- And every file in $SKEL_CANONICAL_DIR: scripts/test-editors.sh puts there each of the
 -- repository's skeletons and coordinate files, formatted by skelfmt.

@@ -16,7 +16,7 @@
 //! same places (declarations, compounds, limbs, joints, words, strays, statements).
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use proptest::test_runner::{Config, TestRunner};
 use skel_diagnostics::{Diagnostic, FileId, Severity};
 use skel_syntax::tree::{NodeKind, WordKind};
 use skel_syntax::{decode, parse_coords, parse_moves, parse_skeleton};
@@ -359,20 +359,20 @@ const FRAGMENTS: &[&str] = &[
     "kneebend depth 30",
 ];
 
-/// Mutated repository files of `grammar`, with a fixed seed: the verdicts agree on each.
-fn mutations_agree(grammar: Grammar, seed: u8, cases: u32) {
+/// Mutated repository files of `grammar`, from the workspace's fixed seed
+/// (`skel_testkit::property_config`): the verdicts agree on each, and so do the trees of the
+/// clean ones.
+fn mutations_agree(grammar: Grammar, cases: u32) {
     let texts: Vec<String> = repository_files()
         .into_iter()
         .filter(|(_, g)| *g == grammar)
         .map(|(path, _)| String::from_utf8_lossy(&std::fs::read(path).unwrap()).into_owned())
         .collect();
     let config = Config {
-        cases,
         failure_persistence: None,
-        ..Config::default()
+        ..skel_testkit::property_config(cases)
     };
-    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]);
-    let mut runner = TestRunner::new_with_rng(config, rng);
+    let mut runner = TestRunner::new(config);
     let strategy = (
         prop::sample::select(texts),
         prop::collection::vec(mutation(FRAGMENTS), 1..6),
@@ -395,17 +395,17 @@ fn mutations_agree(grammar: Grammar, seed: u8, cases: u32) {
 
 #[test]
 fn mutated_skeletons_get_the_same_verdict() {
-    mutations_agree(Grammar::Skel, 17, 1500);
+    mutations_agree(Grammar::Skel, 1500);
 }
 
 #[test]
 fn mutated_coordinate_files_get_the_same_verdict() {
-    mutations_agree(Grammar::Coords, 18, 1500);
+    mutations_agree(Grammar::Coords, 1500);
 }
 
 #[test]
 fn mutated_scripts_get_the_same_verdict() {
-    mutations_agree(Grammar::Moves, 19, 1500);
+    mutations_agree(Grammar::Moves, 1500);
 }
 
 // ---- Corner cases ----

@@ -172,8 +172,8 @@ function M.attach(bufnr, opts)
   end
   if opts.indent then
     vim.bo[bufnr].indentexpr = "v:lua.require'skel.treesitter'.indentexpr(v:lnum)"
-    -- Re-indent a line when `end` or `)` is typed at its start.
-    vim.bo[bufnr].indentkeys = '0=end,0),!^F,o,O'
+    -- Re-indent a line when `end` is typed at its start.
+    vim.bo[bufnr].indentkeys = '0=end,!^F,o,O'
   end
   if opts.fold then
     for _, win in ipairs(vim.fn.win_findbuf(bufnr)) do

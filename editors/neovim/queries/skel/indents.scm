@@ -3,8 +3,9 @@
 (compound
   "end" @indent.end @indent.branch) @indent.begin
 
-(limb
-  ")" @indent.end @indent.branch) @indent.begin
+(limb) @indent.begin
+
+(declaration) @indent.begin
 
 ; A comment's own lines keep the indentation they have.
 (comment) @indent.ignore

@@ -1,7 +1,5 @@
 ; Made from editors/tree-sitter/skel/queries/locals.scm by editors/tree-sitter/sync-queries.py for Neovim: edit that file, then run the script.
 
-(source_file) @local.scope
-
 (declaration
   name: (joint) @local.definition)
 

@@ -1,4 +1,3 @@
 ; Made from editors/tree-sitter/coords/queries/indents.scm by editors/tree-sitter/sync-queries.py for Zed: edit that file, then run the script.
 
-(entry
-  ";" @end) @indent
+(entry) @indent

@@ -3,5 +3,6 @@
 (compound
   "end" @end) @indent
 
-(limb
-  ")" @end) @indent
+(limb) @indent
+
+(declaration) @indent

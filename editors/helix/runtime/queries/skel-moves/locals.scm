@@ -1,5 +1,3 @@
 ; Made from editors/tree-sitter/moves/queries/locals.scm by editors/tree-sitter/sync-queries.py for Helix: edit that file, then run the script.
 
-(script) @local.scope
-
 (joint) @local.reference

@@ -3,5 +3,6 @@
 (compound
   "end" @outdent) @indent
 
-(limb
-  ")" @outdent) @indent
+(limb) @indent
+
+(declaration) @indent
