@@ -18,7 +18,8 @@
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use skel_diagnostics::{Diagnostic, FileId, Severity};
-use skel_syntax::tree::{NodeKind, WordKind};
+use skel_syntax::token::WordKind;
+use skel_syntax::tree::NodeKind;
 use skel_syntax::{decode, parse_coords, parse_moves, parse_skeleton};
 use skel_testkit::{mutate, mutation};
 use skel_tree_sitter::{first_syntax_error, Grammar};

@@ -1,6 +1,6 @@
 // The lexical rules of skel's three languages, for their tree-sitter grammars.
 //
-// skel's one lexer is crates/skel-syntax/src/lexer.rs; this is the same rules in C, so that a
+// skel's one lexer is crates/skel-syntax/src/lexer/ (and token.rs); this is its rules in C, so that a
 // tree-sitter tree and the LALRPOP parse agree on every file (the agreement test in
 // crates/skel-tree-sitter checks it). Every word, comment and bad character is scanned here,
 // never by tree-sitter's generated lexer, for two reasons:
