@@ -9,5 +9,8 @@ fn main() {
         println!("skel-lsp: the skel language server. It speaks the Language Server Protocol on standard input and output; start it from your editor (see editors/ in the skel repository).");
         return;
     }
-    skel_lsp::run_stdio();
+    let code = skel_lsp::run_stdio();
+    // Exit at once: work still running on the blocking pool (an analysis of a large file)
+    // must not keep an orphaned server alive once its editor is gone.
+    std::process::exit(code);
 }

@@ -10,15 +10,19 @@
 //! formatting is `skel-fmt`'s.
 
 pub mod convert;
+pub mod framing;
 pub mod line_index;
+pub mod scheduler;
 pub mod server;
 pub mod state;
+pub mod transport;
 
 pub use server::Backend;
-use tower_lsp_server::{LspService, Server};
+pub use transport::{serve, Ended};
 
-/// Serves the protocol on standard input and output until the client exits.
-pub fn run_stdio() {
+/// Serves the protocol on standard input and output until `exit` or the end of the input, and
+/// returns the process's exit status ([`Ended::code`]).
+pub fn run_stdio() -> i32 {
     let runtime = match tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()
@@ -29,10 +33,7 @@ pub fn run_stdio() {
             std::process::exit(2);
         }
     };
-    runtime.block_on(async {
-        let (service, socket) = LspService::new(Backend::new);
-        Server::new(tokio::io::stdin(), tokio::io::stdout(), socket)
-            .serve(service)
-            .await;
-    });
+    runtime
+        .block_on(serve(tokio::io::stdin(), tokio::io::stdout()))
+        .code()
 }
