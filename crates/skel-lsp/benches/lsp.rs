@@ -7,7 +7,7 @@
 //!
 //! - `diagnostics/N`: from sending a `didChange` (a space inserted or removed at the start)
 //!   to receiving the `publishDiagnostics` of that version; this includes the server's
-//!   debounce (`skel_lsp::server::DEBOUNCE`, 20 ms), during which it waits for typing to pause;
+//!   debounce (`skel_lsp::scheduler::DEBOUNCE`, 20 ms), during which it waits for typing to pause;
 //! - `diagnostics_minus_debounce/N`: the same latency less the debounce — the work the server
 //!   does after the pause: applying the change, analysing the figure (parse, check, pairing
 //!   with the coordinate file), converting and publishing the diagnostics, plus timer slack
@@ -96,7 +96,7 @@ impl Setup {
 }
 
 fn benches(c: &mut Criterion) {
-    let debounce = skel_lsp::server::DEBOUNCE;
+    let debounce = skel_lsp::scheduler::DEBOUNCE;
     for &n in &SIZES {
         let rt = tokio::runtime::Builder::new_multi_thread()
             .enable_all()

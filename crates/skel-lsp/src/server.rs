@@ -1,14 +1,14 @@
 //! The language server: every capability is registered in `initialize`, and each request is
 //! answered from a cached [`Analysis`] by the feature functions of `skel-ide`.
 //!
-//! Concurrency: tower-lsp-server runs handlers concurrently, so
-//! - document changes are applied in version order by [`Backend::apply_changes`] (a change that
-//!   arrives early waits for its predecessors);
+//! Concurrency: requests run concurrently, so
+//! - document changes are applied as they arrive: the transport ([`crate::transport`]) finishes
+//!   each notification before it reads the next message, so a request sees every change sent
+//!   before it;
 //! - all work that depends on the size of a document (analysis, formatting, every feature)
 //!   runs on the blocking pool via [`compute`], never on the message loop, and a panic there
 //!   becomes an error response instead of a dead server;
-//! - diagnostics are debounced: a change waits [`DEBOUNCE`], and work whose figure changed
-//!   meanwhile is dropped, before and after the analysis.
+//! - diagnostics are debounced and dropped when stale ([`crate::scheduler`]).
 
 use crate::convert::{self, Sources};
 use crate::line_index::{Encoding, LineIndex};
@@ -23,20 +23,19 @@ use tower_lsp_server::jsonrpc::{Error, ErrorCode, Result};
 use tower_lsp_server::ls_types::*;
 use tower_lsp_server::{Client, LanguageServer};
 
-/// How long diagnostics wait for typing to pause.
-pub const DEBOUNCE: Duration = Duration::from_millis(20);
-
-/// How long a change that arrived ahead of its predecessors waits before it is applied anyway.
-const REORDER_WAIT: Duration = Duration::from_millis(200);
-
 pub struct Backend {
-    client: Client,
-    state: Arc<Mutex<State>>,
+    pub(crate) client: Client,
+    pub(crate) state: Arc<Mutex<State>>,
 }
 
 /// A figure's analysis with the sources it was made from.
-struct Snapshot {
+pub(crate) struct Snapshot {
     key: Key,
+    /// The figure's generation the analysis is of.
+    generation: u64,
+    /// Whether a file on disk had changed unannounced (the analysis is of the new text, and
+    /// the figure's diagnostics need publishing again).
+    disk_changed: bool,
     analysis: Arc<Analysis>,
     skel: Option<Source>,
     coords: Option<Source>,
@@ -56,7 +55,7 @@ impl Snapshot {
 }
 
 /// A script's analysis against its figure, with the sources it was made from.
-struct ScriptSnapshot {
+pub(crate) struct ScriptSnapshot {
     uri: Uri,
     script: Source,
     analysis: Arc<ScriptAnalysis>,
@@ -84,10 +83,13 @@ impl ScriptSnapshot {
 
     /// The script's diagnostics: its own (secondary labels into the skeleton as related
     /// information), and, with no figure, one at the top saying which files were looked for.
-    fn diagnostics(&self) -> Vec<Diagnostic> {
+    pub(crate) fn diagnostics(&self) -> Vec<Diagnostic> {
         let mut out = convert::to_lsp(self.analysis.diagnostics(), &self.sources());
         if let Some(looked_for) = &self.missing {
-            let names: Vec<String> = looked_for.iter().map(|n| format!("`{n}`")).collect();
+            let names: Vec<String> = looked_for
+                .iter()
+                .map(|n| format!("`{}`", state::display_name(n)))
+                .collect();
             let bundled: Vec<&str> = skel_model::bundled::FIGURES.iter().map(|f| f.0).collect();
             out.insert(
                 0,
@@ -112,7 +114,9 @@ impl ScriptSnapshot {
 }
 
 /// Runs `f` on the blocking pool; a panic becomes an internal-error response.
-async fn compute<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> Result<T> {
+pub(crate) async fn compute<T: Send + 'static>(
+    f: impl FnOnce() -> T + Send + 'static,
+) -> Result<T> {
     tokio::task::spawn_blocking(f).await.map_err(|e| Error {
         code: ErrorCode::InternalError,
         message: format!(
@@ -139,17 +143,26 @@ impl Backend {
         }
     }
 
-    fn lock(&self) -> MutexGuard<'_, State> {
+    pub(crate) fn lock(&self) -> MutexGuard<'_, State> {
         // A panic while holding the lock leaves plain data behind; keep serving.
         self.state.lock().unwrap_or_else(|e| e.into_inner())
     }
 
-    /// The current analysis of the figure `uri` belongs to, computing it if needed.
+    /// The current analysis of the figure `uri` belongs to, computing it if needed. When a
+    /// file of the figure changed on disk unannounced, its diagnostics are published again.
     async fn snapshot(&self, uri: &Uri) -> Result<Snapshot> {
-        snapshot(&self.state, uri).await
+        let snap = snapshot(&self.state, uri).await?;
+        if snap.disk_changed {
+            self.schedule(snap.key.clone());
+        }
+        Ok(snap)
     }
 
-    /// Applies a document's content changes in version order.
+    /// Applies a document's content changes as they arrive (the transport hands them over in
+    /// the client's order, before it reads the next message). The version is not a sequence to
+    /// wait on: clients may skip numbers (Neovim sends `b:changedtick`, 0→4→5→20). It only
+    /// recognises a duplicate or stale change (a version not above the document's), which is
+    /// dropped, and tags what is published.
     fn apply_changes(
         &self,
         uri: &Uri,
@@ -162,142 +175,20 @@ impl Backend {
             return false;
         };
         if version <= doc.version {
-            return false; // a duplicate or stale change
-        }
-        doc.pending.insert(version, changes);
-        let mut applied = false;
-        while let Some((&v, _)) = doc.pending.first_key_value() {
-            if v != doc.version + 1 {
-                break;
-            }
-            let changes = doc.pending.remove(&v).unwrap_or_default();
-            apply(doc, changes, encoding);
-            doc.version = v;
-            applied = true;
-        }
-        applied
-    }
-
-    /// Applies every waiting change in version order, whatever the gaps (a client whose
-    /// versions skip numbers).
-    fn flush_pending(&self, uri: &Uri) -> bool {
-        let mut st = self.lock();
-        let encoding = st.encoding();
-        let Some(doc) = st.open.get_mut(uri) else {
+            eprintln!(
+                "skel-lsp: a change to {} at version {version}, not after the document's {}: ignored as stale",
+                uri.as_str(),
+                doc.version
+            );
             return false;
-        };
-        let pending = std::mem::take(&mut doc.pending);
-        let any = !pending.is_empty();
-        for (v, changes) in pending {
-            apply(doc, changes, encoding);
-            doc.version = v;
         }
-        any
-    }
-
-    /// Re-checks a figure after a pause and publishes its diagnostics, unless it changed again;
-    /// and the open scripts that move it (or could, once its skeleton exists).
-    fn schedule(&self, key: Key) {
-        let scripts: Vec<Uri> = self
-            .lock()
-            .open
-            .keys()
-            .filter(|u| is_script(u) && script_candidates(u).iter().any(|(k, _)| *k == key))
-            .cloned()
-            .collect();
-        for uri in scripts {
-            self.schedule_script(uri);
-        }
-        let generation = self.lock().bump(&key);
-        let state = self.state.clone();
-        let client = self.client.clone();
-        tokio::spawn(async move {
-            tokio::time::sleep(DEBOUNCE).await;
-            let current =
-                |state: &Arc<Mutex<State>>| state.lock().map(|s| s.current(&key)).unwrap_or(0);
-            if current(&state) != generation {
-                return;
-            }
-            // A figure none of whose files is open has no problems listed (a closed document's
-            // are withdrawn, and so are those of its pair on disk).
-            let sides: Vec<Uri> = [Side::Skeleton, Side::Coords]
-                .into_iter()
-                .filter_map(|side| uri_of(&key, side))
-                .collect();
-            let any_open = {
-                let st = state.lock().unwrap_or_else(|e| e.into_inner());
-                sides.iter().any(|u| st.open.contains_key(u))
-            };
-            if !any_open {
-                for uri in sides {
-                    client.publish_diagnostics(uri, Vec::new(), None).await;
-                }
-                return;
-            }
-            let Some(uri) = uri_of(&key, Side::Skeleton) else {
-                return;
-            };
-            let Ok(snap) = snapshot(&state, &uri).await else {
-                return;
-            };
-            if current(&state) != generation {
-                return;
-            }
-            publish(&client, &snap).await;
-        });
+        apply(doc, changes, encoding);
+        doc.version = version;
+        true
     }
 }
 
 impl Backend {
-    /// Re-checks the figure or the script a document is.
-    fn schedule_document(&self, uri: Uri) {
-        if is_script(&uri) {
-            self.schedule_script(uri);
-        } else {
-            self.schedule(key_of(&uri));
-        }
-    }
-
-    /// Re-checks a script after a pause and publishes its diagnostics, unless it (or its
-    /// figure) changed again meanwhile.
-    fn schedule_script(&self, uri: Uri) {
-        let key = script_key(&uri);
-        let generation = self.lock().bump(&key);
-        let state = self.state.clone();
-        let client = self.client.clone();
-        tokio::spawn(async move {
-            tokio::time::sleep(DEBOUNCE).await;
-            let current =
-                |state: &Arc<Mutex<State>>| state.lock().map(|s| s.current(&key)).unwrap_or(0);
-            if current(&state) != generation {
-                return;
-            }
-            let open = state
-                .lock()
-                .map(|s| s.open.contains_key(&uri))
-                .unwrap_or(false);
-            if !open {
-                client.publish_diagnostics(uri, Vec::new(), None).await;
-                return;
-            }
-            let Ok(snap) = script_snapshot(&state, &uri).await else {
-                return;
-            };
-            if current(&state) != generation {
-                return;
-            }
-            let version = snap.script.version;
-            let diagnostics = match compute(move || snap.diagnostics()).await {
-                Ok(d) => d,
-                Err(_) => return,
-            };
-            if current(&state) != generation {
-                return;
-            }
-            client.publish_diagnostics(uri, diagnostics, version).await;
-        });
-    }
-
     /// The current analysis of a script, for a request.
     async fn script_snapshot(&self, uri: &Uri) -> Result<ScriptSnapshot> {
         script_snapshot(&self.state, uri).await
@@ -305,7 +196,10 @@ impl Backend {
 }
 
 /// A script's analysis against its figure, from the cache when neither changed.
-async fn script_snapshot(state: &Arc<Mutex<State>>, uri: &Uri) -> Result<ScriptSnapshot> {
+pub(crate) async fn script_snapshot(
+    state: &Arc<Mutex<State>>,
+    uri: &Uri,
+) -> Result<ScriptSnapshot> {
     let key = script_key(uri);
     let (generation, figure, script, encoding) = {
         let mut st = state.lock().unwrap_or_else(|e| e.into_inner());
@@ -330,7 +224,7 @@ async fn script_snapshot(state: &Arc<Mutex<State>>, uri: &Uri) -> Result<ScriptS
                 Some(analysis),
                 format!("local:{fkey}"),
                 generation,
-                format!("`{name}.skel` beside the script"),
+                format!("`{}.skel` beside the script", state::display_name(name)),
                 None,
             )
         }
@@ -423,10 +317,14 @@ fn apply(doc: &mut Document, changes: Vec<TextDocumentContentChangeEvent>, encod
     doc.shared = None;
 }
 
-async fn snapshot(state: &Arc<Mutex<State>>, uri: &Uri) -> Result<Snapshot> {
+pub(crate) async fn snapshot(state: &Arc<Mutex<State>>, uri: &Uri) -> Result<Snapshot> {
     let key = key_of(uri);
-    let (generation, cached, skel, coords, encoding) = {
+    let (generation, cached, skel, coords, encoding, disk_changed) = {
         let mut st = state.lock().unwrap_or_else(|e| e.into_inner());
+        let disk_changed = st.refresh_disk(&key);
+        if disk_changed {
+            st.bump(&key);
+        }
         let generation = st.current(&key);
         let cached = st
             .analyses
@@ -434,7 +332,14 @@ async fn snapshot(state: &Arc<Mutex<State>>, uri: &Uri) -> Result<Snapshot> {
             .filter(|(g, _)| *g == generation)
             .map(|(_, a)| a.clone());
         let (skel, coords) = st.sources(&key);
-        (generation, cached, skel, coords, st.encoding())
+        (
+            generation,
+            cached,
+            skel,
+            coords,
+            st.encoding(),
+            disk_changed,
+        )
     };
     let analysis = match cached {
         Some(a) => a,
@@ -450,6 +355,8 @@ async fn snapshot(state: &Arc<Mutex<State>>, uri: &Uri) -> Result<Snapshot> {
     };
     Ok(Snapshot {
         key,
+        generation,
+        disk_changed,
         analysis,
         skel,
         coords,
@@ -458,7 +365,7 @@ async fn snapshot(state: &Arc<Mutex<State>>, uri: &Uri) -> Result<Snapshot> {
 }
 
 /// Publishes the diagnostics of both sides of a figure (those that exist).
-async fn publish(client: &Client, snap: &Snapshot) {
+pub(crate) async fn publish(client: &Client, snap: &Snapshot) {
     for side in [Side::Skeleton, Side::Coords] {
         let Some(source) = (match side {
             Side::Skeleton => snap.skel.as_ref(),
@@ -496,9 +403,17 @@ impl LanguageServer for Backend {
         } else {
             Encoding::Utf16
         };
+        let watch = params
+            .capabilities
+            .workspace
+            .as_ref()
+            .and_then(|w| w.did_change_watched_files.as_ref())
+            .and_then(|d| d.dynamic_registration)
+            .unwrap_or(false);
         {
             let mut st = self.lock();
             st.encoding = Some(encoding);
+            st.register_watchers = watch;
             #[allow(deprecated)]
             let root = params
                 .root_uri
@@ -576,7 +491,11 @@ impl LanguageServer for Backend {
 
     async fn initialized(&self, _: InitializedParams) {
         // Watch the skeletons and coordinate files that are not open (the pair of an open one,
-        // the figure of an open script), and scripts.
+        // the figure of an open script), and scripts; only with a client that offered dynamic
+        // registration (the others get the modification-time check of `State::source`).
+        if !self.lock().register_watchers {
+            return;
+        }
         let watchers = ["**/*.skel", "**/*.coords", "**/*.moves"]
             .iter()
             .map(|g| FileSystemWatcher {
@@ -592,8 +511,12 @@ impl LanguageServer for Backend {
             })
             .ok(),
         };
-        // Clients without dynamic registration just refuse; nothing depends on it.
-        let _ = self.client.register_capability(vec![registration]).await;
+        // In the background: notifications are handled before the next message is read, and
+        // the client's answer is one of those messages.
+        let client = self.client.clone();
+        tokio::spawn(async move {
+            let _ = client.register_capability(vec![registration]).await;
+        });
     }
 
     async fn shutdown(&self) -> Result<()> {
@@ -620,17 +543,6 @@ impl LanguageServer for Backend {
         let uri = params.text_document.uri;
         if self.apply_changes(&uri, params.text_document.version, params.content_changes) {
             self.schedule_document(uri);
-        } else if self
-            .lock()
-            .open
-            .get(&uri)
-            .is_some_and(|d| !d.pending.is_empty())
-        {
-            // A gap in the versions: wait for the missing change a little, then go on.
-            tokio::time::sleep(REORDER_WAIT).await;
-            if self.flush_pending(&uri) {
-                self.schedule_document(uri);
-            }
         }
     }
 
@@ -1107,13 +1019,17 @@ impl LanguageServer for Backend {
         let encoding = self.lock().encoding();
         let kind = file_kind(&uri);
         compute(move || {
-            let source = source?;
-            let formatted =
-                skel_fmt::format(&source.text, kind, &format_options(&params.options)).ok()?;
-            (formatted != *source.text)
-                .then(|| vec![TextEdit::new(full_range(&source, encoding), formatted)])
+            let Some(source) = source else {
+                return Ok(None);
+            };
+            let options = format_options(&uri)?;
+            let Ok(formatted) = skel_fmt::format(&source.text, kind, &options) else {
+                return Ok(None); // syntax errors: the diagnostics say where; nothing changes
+            };
+            Ok((formatted != *source.text)
+                .then(|| vec![TextEdit::new(full_range(&source, encoding), formatted)]))
         })
-        .await
+        .await?
     }
 
     async fn range_formatting(
@@ -1128,24 +1044,27 @@ impl LanguageServer for Backend {
         let encoding = self.lock().encoding();
         let kind = file_kind(&uri);
         compute(move || {
-            let source = source?;
+            let Some(source) = source else {
+                return Ok(None);
+            };
+            let options = format_options(&uri)?;
             let text = &source.text;
             let start = source.index.offset(text, params.range.start, encoding);
             let end = source.index.offset(text, params.range.end, encoding);
-            let edit =
-                skel_fmt::format_range(text, start..end, kind, &format_options(&params.options))
-                    .ok()?;
+            let Ok(edit) = skel_fmt::format_range(text, start..end, kind, &options) else {
+                return Ok(None);
+            };
             if text[edit.range.clone()] == edit.new_text {
-                return Some(Vec::new());
+                return Ok(Some(Vec::new()));
             }
-            Some(vec![TextEdit::new(
+            Ok(Some(vec![TextEdit::new(
                 source
                     .index
                     .range(text, edit.range.start, edit.range.end, encoding),
                 edit.new_text,
-            )])
+            )]))
         })
-        .await
+        .await?
     }
 }
 
@@ -1171,13 +1090,20 @@ fn script_symbol_kinds(symbols: &mut [DocumentSymbol]) {
     }
 }
 
-/// The editor's indentation setting wins over the default (`skelfmt.toml` is the command
-/// line's; editors send their own).
-fn format_options(options: &FormattingOptions) -> skel_fmt::FormatOptions {
-    skel_fmt::FormatOptions {
-        indent: (options.tab_size as usize).clamp(1, 16),
-        ..Default::default()
-    }
+/// The options `skelfmt` would use for this file: its `skelfmt.toml` (the nearest one up
+/// the folders), else skelfmt's defaults. The editor's `tabSize` and `insertSpaces` are not
+/// used: they are a guess (VS Code guesses "Spaces: 3" from the continuation lines of block
+/// comments), and the canonical layout must not depend on one, so the server and
+/// `skelfmt --check` always agree. A broken `skelfmt.toml` is an error response naming it.
+fn format_options(uri: &Uri) -> Result<skel_fmt::FormatOptions> {
+    let Some(path) = uri.to_file_path() else {
+        return Ok(skel_fmt::FormatOptions::default()); // an untitled buffer
+    };
+    skel_fmt::config::options_for_file(&path).map_err(|message| Error {
+        code: ErrorCode::ServerError(-32803), // RequestFailed
+        message: format!("skelfmt: {message}").into(),
+        data: None,
+    })
 }
 
 fn workspace_edit(snap: &Snapshot, edits: Vec<(skel_ide::Place, String)>) -> WorkspaceEdit {

@@ -13,18 +13,16 @@
 use crate::line_index::{Encoding, LineIndex};
 use skel_ide::{Analysis, ScriptAnalysis, Side};
 use skel_syntax::ParsedCoords;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::{Arc, OnceLock};
-use tower_lsp_server::ls_types::{TextDocumentContentChangeEvent, Uri};
+use tower_lsp_server::ls_types::Uri;
 
 /// An open document.
 pub struct Document {
     pub text: String,
     pub version: i32,
     pub index: Arc<LineIndex>,
-    /// Changes that arrived ahead of their turn (handlers run concurrently), by version.
-    pub pending: BTreeMap<i32, Vec<TextDocumentContentChangeEvent>>,
     /// The text as shared with analyses and requests, made once per version (so that a
     /// request on a large document does not copy it); `None` after a change.
     pub shared: Option<Source>,
@@ -36,7 +34,6 @@ impl Document {
             index: Arc::new(LineIndex::new(&text)),
             text,
             version,
-            pending: Default::default(),
             shared: None,
         }
     }
@@ -89,8 +86,9 @@ pub type Key = String;
 pub struct State {
     pub encoding: Option<Encoding>,
     pub open: HashMap<Uri, Document>,
-    /// Files on disk that are not open: `None` when the file does not exist.
-    pub disk: HashMap<PathBuf, Option<Source>>,
+    /// Files on disk that are not open, as last read, with the stamp they had then (`None`
+    /// for the source when the file did not exist).
+    pub disk: HashMap<PathBuf, (Option<Source>, Stamp)>,
     pub generation: HashMap<Key, u64>,
     pub analyses: HashMap<Key, (u64, Arc<Analysis>)>,
     /// Scripts' analyses: (script generation, the figure's id and generation, analysis).
@@ -99,6 +97,8 @@ pub struct State {
     pub bundled: HashMap<&'static str, Arc<Analysis>>,
     /// Workspace folders, for workspace symbols.
     pub roots: Vec<PathBuf>,
+    /// Whether the client offered dynamic registration of file watchers.
+    pub register_watchers: bool,
     pub shut_down: bool,
 }
 
@@ -147,6 +147,14 @@ pub fn script_candidates(uri: &Uri) -> Vec<(Key, String)> {
         .collect()
 }
 
+/// A file name taken from a URI, as a person reads it in a message: `élan.skel`, not
+/// `%C3%A9lan.skel`.
+pub fn display_name(uri_part: &str) -> String {
+    percent_encoding::percent_decode_str(uri_part)
+        .decode_utf8_lossy()
+        .into_owned()
+}
+
 /// The figure a document belongs to.
 pub fn key_of(uri: &Uri) -> Key {
     let s = uri.as_str();
@@ -191,18 +199,47 @@ impl State {
         self.generation.get(key).copied().unwrap_or(0)
     }
 
-    /// The text of a document: open, or on disk.
+    /// The text of a document: open, or on disk (as last read; see [`State::refresh_disk`]).
     pub fn source(&mut self, uri: &Uri) -> Option<Source> {
         if let Some(doc) = self.open.get_mut(uri) {
             return Some(doc.source());
         }
         let path = uri.to_file_path()?.into_owned();
-        if let Some(cached) = self.disk.get(&path) {
+        if let Some((cached, _)) = self.disk.get(&path) {
             return cached.clone();
         }
+        let stamp = stamp(&path);
         let source = read_disk(&path);
-        self.disk.insert(path, source.clone());
+        self.disk.insert(path, (source.clone(), stamp));
         source
+    }
+
+    /// Drops what was read from disk for a figure's files that are not open when a file
+    /// changed since (its modification time or size), appeared or disappeared; true if any
+    /// did. Clients without file watching (Neovim 0.7 has none) tell the server nothing, so
+    /// every analysis of a figure checks its files on disk this way first: one `stat` each.
+    pub fn refresh_disk(&mut self, key: &Key) -> bool {
+        let mut changed = false;
+        for side in [Side::Skeleton, Side::Coords] {
+            let Some(uri) = uri_of(key, side) else {
+                continue;
+            };
+            if self.open.contains_key(&uri) {
+                continue;
+            }
+            let Some(path) = uri.to_file_path() else {
+                continue;
+            };
+            let stale = self
+                .disk
+                .get(path.as_ref())
+                .is_some_and(|(_, was)| *was != stamp(&path));
+            if stale {
+                self.disk.remove(path.as_ref());
+                changed = true;
+            }
+        }
+        changed
     }
 
     /// Forgets what was read from disk for a file, so the next use reads it again.
@@ -244,6 +281,15 @@ impl State {
         let coords = uri_of(key, Side::Coords).and_then(|u| self.source(&u));
         (skel, coords)
     }
+}
+
+/// What tells that a file on disk changed: its modification time and size, `None` when it
+/// does not exist.
+pub type Stamp = Option<(std::time::SystemTime, u64)>;
+
+fn stamp(path: &std::path::Path) -> Stamp {
+    let meta = std::fs::metadata(path).ok()?;
+    Some((meta.modified().ok()?, meta.len()))
 }
 
 /// Reads a file that is not open. Files over 64 MiB and invalid UTF-8 are read lossily so the

@@ -55,8 +55,12 @@ async fn initialize_announces_every_capability_and_registers_file_watchers() {
         "initialize_result",
         serde_json::to_string_pretty(&result).unwrap()
     );
-    // `initialized` asked the client to watch the skeletons and coordinate files; the harness
-    // answered, so the notification completed.
+    // `initialized` asks a client that offered dynamic registration (the harness does) to
+    // watch the skeletons, coordinate files and scripts, in the background.
+    let deadline = std::time::Instant::now() + TIMEOUT;
+    while s.client_requests.lock().unwrap().is_empty() && std::time::Instant::now() < deadline {
+        tokio::time::sleep(std::time::Duration::from_millis(10)).await;
+    }
     let requests = s.client_requests.lock().unwrap().clone();
     assert_eq!(requests.len(), 1, "{requests:?}");
     assert_eq!(requests[0].method, "client/registerCapability");
@@ -337,79 +341,8 @@ async fn coords_on_disk_are_rechecked_when_the_skeleton_changes() {
     assert_eq!(published(&got), want);
 }
 
-/// Versions 3 then 2 arrive concurrently (3 first): the result is that of 2 then 3.
-#[tokio::test(flavor = "multi_thread")]
-async fn changes_out_of_order_are_applied_in_version_order() {
-    let base = "l_knee: x 0 150;\nbegin body (l_hip l_knee) end\n";
-    let fig = Figure::new("order", base, None);
-    let mut s = Server::new();
-    s.initialize(&[], None).await;
-    s.open(&fig.skel, base).await;
-    s.wait_for_version(&fig.skel, Some(1), T).await;
-
-    // Version 2 declares l_ankle on a new first line; version 3 places it, at a position
-    // that exists only once version 2 is applied (line 2).
-    let v2 = "l_ankle: x -20 45;\n";
-    let mut text = base.to_string();
-    text.insert_str(0, v2);
-    let place = text.find("l_knee)").unwrap() + "l_knee".len();
-    let p3 = position(&text, place, false);
-    assert_eq!(p3["line"], 2);
-    text.insert_str(place, " l_ankle");
-
-    let c2 = s.notification(
-        "textDocument/didChange",
-        Server::change_params(
-            &fig.skel,
-            2,
-            Some(json!({"start": {"line": 0, "character": 0}, "end": {"line": 0, "character": 0}})),
-            v2,
-        ),
-    );
-    let c3 = s.notification(
-        "textDocument/didChange",
-        Server::change_params(
-            &fig.skel,
-            3,
-            Some(json!({"start": p3, "end": p3})),
-            " l_ankle",
-        ),
-    );
-    let f3 = s.start(c3).await;
-    let f2 = s.start(c2).await;
-    let (r3, r2) = tokio::join!(f3, f2);
-    assert!(r3.is_none() && r2.is_none());
-
-    let got = s.wait_for_version(&fig.skel, Some(3), T).await;
-    assert_eq!(
-        published(&got),
-        expected_diagnostics(Some(&text), None, false)
-    );
-    assert!(got.diagnostics.is_empty(), "{:?}", got.diagnostics);
-    // The server's text is the in-order one: formatting gives skelfmt's layout of it.
-    let edits = s
-        .ok(
-            "textDocument/formatting",
-            json!({"textDocument": {"uri": fig.skel.as_str()}, "options": {"tabSize": 2, "insertSpaces": true}}),
-        )
-        .await;
-    let want = skel_fmt::format(&text, skel_fmt::FileKind::Skeleton, &Default::default()).unwrap();
-    assert_eq!(edits[0]["newText"], want);
-    assert_eq!(edits[0]["range"], range(&text, 0, text.len(), false));
-
-    // A stale (duplicate) version is ignored.
-    s.change(&fig.skel, 3, None, "garbage").await;
-    let hover = s
-        .ok(
-            "textDocument/hover",
-            at(&fig.skel, pos(&text, "l_ankle", 1)),
-        )
-        .await;
-    assert!(hover["contents"]["value"]
-        .as_str()
-        .unwrap()
-        .contains("**l_ankle**"));
-}
+// Changes in order, versions that skip, stale versions: tests/lsp_pipe/documents.rs, over
+// the real binary's pipe (the transport decides the order).
 
 // --- formatting -----------------------------------------------------------------------------
 
@@ -471,19 +404,26 @@ async fn formatting_and_range_formatting() {
         "{applied}"
     );
 
-    // Once formatted, there is nothing to do; a tab size of 4 is honoured.
+    // Once formatted, there is nothing to do, whatever the editor's tab size (a guess, which
+    // must not change the canonical layout); skelfmt.toml's indent is what counts.
     s.change(&fig.skel, 2, None, &formatted).await;
     let edits = s
         .ok("textDocument/formatting", formatting_params(&fig.skel))
         .await;
     assert_eq!(edits, Value::Null);
     let mut params = formatting_params(&fig.skel);
-    params["options"]["tabSize"] = json!(4);
+    params["options"]["tabSize"] = json!(3);
+    assert_eq!(
+        s.ok("textDocument/formatting", params.clone()).await,
+        Value::Null
+    );
+    std::fs::write(fig.dir.path().join("skelfmt.toml"), "indent = 4\n").unwrap();
     let edits = s.ok("textDocument/formatting", params).await;
     assert!(edits[0]["newText"]
         .as_str()
         .unwrap()
         .contains("\n    begin pelvis"));
+    std::fs::remove_file(fig.dir.path().join("skelfmt.toml")).unwrap();
     // A file with syntax errors is not formatted.
     s.change(&fig.skel, 3, None, "begin body ( end").await;
     let edits = s
