@@ -189,13 +189,15 @@ pub fn legend() -> lsp::SemanticTokensLegend {
 }
 
 /// Encodes tokens as LSP's relative quintuples, splitting multi-line tokens (comments) into
-/// one token per line.
+/// one token per line, each without its line ending (a CRLF comment line's token stops
+/// before the CR).
 pub fn semantic_tokens(
     tokens: &[(usize, usize, TokenKind, u32)],
     source: &Source,
     encoding: Encoding,
 ) -> Vec<lsp::SemanticToken> {
     let text = &source.text;
+    let index = &source.index;
     let mut out = Vec::with_capacity(tokens.len());
     let (mut prev_line, mut prev_col) = (0u32, 0u32);
     for &(start, end, kind, modifiers) in tokens {
@@ -203,29 +205,29 @@ pub fn semantic_tokens(
             .iter()
             .position(|k| *k == kind)
             .unwrap_or(0) as u32;
-        let mut s = start;
-        while s < end {
-            let line_end = text[s..end].find('\n').map_or(end, |i| s + i);
-            if line_end > s {
-                let a = source.index.position(text, s, encoding);
-                let b = source.index.position(text, line_end, encoding);
-                let delta_line = a.line - prev_line;
-                let delta_start = if delta_line == 0 {
-                    a.character - prev_col
-                } else {
-                    a.character
-                };
-                out.push(lsp::SemanticToken {
-                    delta_line,
-                    delta_start,
-                    length: b.character - a.character,
-                    token_type: kind_index,
-                    token_modifiers_bitset: modifiers,
-                });
-                prev_line = a.line;
-                prev_col = a.character;
+        for line in index.line_of(start)..=index.line_of(end) {
+            let content = index.line_content(text, line);
+            let (s, e) = (start.max(content.start), end.min(content.end));
+            if e <= s {
+                continue;
             }
-            s = line_end + 1;
+            let a = index.position(text, s, encoding);
+            let b = index.position(text, e, encoding);
+            let delta_line = a.line - prev_line;
+            let delta_start = if delta_line == 0 {
+                a.character - prev_col
+            } else {
+                a.character
+            };
+            out.push(lsp::SemanticToken {
+                delta_line,
+                delta_start,
+                length: b.character - a.character,
+                token_type: kind_index,
+                token_modifiers_bitset: modifiers,
+            });
+            prev_line = a.line;
+            prev_col = a.character;
         }
     }
     out
