@@ -6,8 +6,7 @@ use skel_report::{Format, SourceMap};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// The configuration file looked for in a file's folder and every folder above it.
-pub const CONFIG_FILE: &str = "skelfmt.toml";
+pub use skel_fmt::config::{find_config, CONFIG_FILE};
 
 /// Options given on the command line; each overrides the configuration file.
 #[derive(Clone, Debug, Default)]
@@ -39,19 +38,6 @@ pub struct FmtOptions {
     pub message_format: Format,
 }
 
-/// Finds `skelfmt.toml` in `start` or the nearest folder above it.
-pub fn find_config(start: &Path) -> Option<PathBuf> {
-    let start = if start.is_absolute() {
-        start.to_path_buf()
-    } else {
-        std::env::current_dir().ok()?.join(start)
-    };
-    start
-        .ancestors()
-        .map(|dir| dir.join(CONFIG_FILE))
-        .find(|c| c.is_file())
-}
-
 /// The options for a file: its configuration file, then the command line's overrides.
 pub fn options_for(file: &Path, overrides: &Overrides) -> Result<FormatOptions, String> {
     let config = match &overrides.config {
@@ -59,11 +45,7 @@ pub fn options_for(file: &Path, overrides: &Overrides) -> Result<FormatOptions, 
         None => find_config(file.parent().unwrap_or(Path::new("."))),
     };
     let mut options = match config {
-        Some(path) => {
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
-            FormatOptions::from_toml(&text).map_err(|e| format!("in `{}`: {e}", path.display()))?
-        }
+        Some(path) => skel_fmt::config::read_config(&path)?,
         None => FormatOptions::default(),
     };
     if let Some(w) = overrides.width {

@@ -17,6 +17,7 @@
 //! ```
 
 mod align;
+pub mod config;
 mod coords;
 mod numbers;
 mod options;
