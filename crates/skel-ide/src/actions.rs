@@ -86,6 +86,22 @@ pub fn code_actions(analysis: &Analysis, side: Side, start: usize, end: usize) -
                     preferred: true,
                 });
             }
+            // E0015's label covers the last token of the line: `;` goes right after it.
+            Code::MissingSemicolon => {
+                out.push(CodeAction {
+                    title: "Insert `;`".to_string(),
+                    edits: vec![(
+                        Place {
+                            side,
+                            start: at.end,
+                            end: at.end,
+                        },
+                        ";".to_string(),
+                    )],
+                    fixes: Some(i),
+                    preferred: true,
+                });
+            }
             Code::MissingCoordinates if side == Side::Coords => {
                 let Some(name) = d.message.split('`').nth(1) else {
                     continue;

@@ -268,11 +268,17 @@ impl<'a> SkelBuilder<'a> {
         let decl = self.tree.decls[id as usize];
         let name = &self.sink.text[decl.name.range()];
         let at = self.sink.error_token(&recovery);
+        let (first, last) = decl.words;
+        let last_token = if last > first {
+            self.tree.words[last as usize - 1].span
+        } else {
+            decl.span // only the name and its `:`
+        };
         {
             let mut diagnostic = Diagnostic::new(
                 Code::MissingSemicolon,
                 format!("the declaration of `{name}` is not ended by `;`"),
-                Label::new(decl.span.after(), "expected `;` here"),
+                Label::new(last_token, "expected `;` after this"),
             )
             .with_help(format!(
                 "end the declaration with `;`: `{};`",
@@ -585,10 +591,16 @@ impl<'a> CoordsBuilder<'a> {
         let id = self.entry(head, None);
         let entry = self.tree.entries[id];
         let name = &self.sink.text[entry.name.range()];
+        let (first, last) = entry.words;
+        let last_token = if last > first {
+            self.tree.words[last as usize - 1].span
+        } else {
+            entry.span
+        };
         let mut diagnostic = Diagnostic::new(
             Code::MissingSemicolon,
             format!("the coordinates of `{name}` are not ended by `;`"),
-            Label::new(entry.span.after(), "expected `;` here"),
+            Label::new(last_token, "expected `;` after this"),
         )
         .with_help("end each coordinate line with `;`: `NAME: X Y Z;`");
         if let Some((span, tok)) = self.sink.error_token(&recovery) {
