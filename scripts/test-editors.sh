@@ -131,7 +131,7 @@ if command -v hx >/dev/null 2>&1; then
   config=$(mktemp -d)
   mkdir -p "$config/helix"
   cp editors/helix/languages.toml "$config/helix/languages.toml"
-  for lang in skel skel-coords; do
+  for lang in skel skel-coords skel-moves; do
     health=$(XDG_CONFIG_HOME="$config" PATH="$root/target/debug:$PATH" hx --health "$lang" 2>&1)
     echo "$health"
     # The server line names skel-lsp either way; a missing binary is "not found".

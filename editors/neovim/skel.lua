@@ -1,5 +1,5 @@
--- skel for Neovim: filetype detection for skeletons (.skel) and coordinate files (.coords),
--- and the skel-lsp language server, without nvim-lspconfig.
+-- skel for Neovim: filetype detection for skeletons (.skel), coordinate files (.coords) and
+-- movement scripts (.moves), and the skel-lsp language server, without nvim-lspconfig.
 --
 -- Works on Neovim 0.7 (Debian 12's), which has only vim.lsp.start_client, and on 0.8 and
 -- later, which have vim.lsp.start. Put this file at ~/.config/nvim/lua/skel.lua and add to
@@ -14,7 +14,7 @@
 
 local M = {}
 
-M.filetypes = { skel = 'skel', coords = 'skel-coords' }
+M.filetypes = { skel = 'skel', coords = 'skel-coords', moves = 'skel-moves' }
 
 local defaults = {
   cmd = { 'skel-lsp' },
@@ -113,7 +113,7 @@ function M.setup(opts)
   end
   vim.api.nvim_create_autocmd('FileType', {
     group = group,
-    pattern = { 'skel', 'skel-coords' },
+    pattern = { 'skel', 'skel-coords', 'skel-moves' },
     callback = function(args)
       vim.bo[args.buf].commentstring = '/* %s */'
       M.attach(args.buf)

@@ -35,6 +35,7 @@ local function check(ok, what)
 end
 
 local dir -- the figure's temporary folder
+local format_on_save -- defined below run()
 
 local function finish()
   for _, client in pairs(get_clients()) do
@@ -123,6 +124,49 @@ local function run()
     end
   end
   check(attached and count == 1, 'the coordinate file is served by the same client')
+
+  -- A movement script has its filetype and the same server.
+  vim.fn.writefile({ 'bend l_knee x 30' }, dir .. '/leg-kick.moves')
+  vim.cmd('edit ' .. vim.fn.fnameescape(dir .. '/leg-kick.moves'))
+  local mbuf = vim.api.nvim_get_current_buf()
+  check(vim.bo[mbuf].filetype == 'skel-moves', 'a .moves file has filetype skel-moves (got ' .. vim.bo[mbuf].filetype .. ')')
+  check(vim.wait(5000, function()
+    return vim.lsp.buf_is_attached(mbuf, ids[1])
+  end, 50), 'the script is served by the same client')
+
+  format_on_save()
+end
+
+--- Format on save with Neovim's versions (b:changedtick, which skips numbers): the file
+--- written must be the edited text, formatted. The server used to hold such a change for
+--- 200 ms and format the text before it, and saving wrote the edit reverted, with junk.
+format_on_save = function()
+  local root = vim.fn.tempname()
+  vim.fn.mkdir(root .. '/.git', 'p')
+  local file = root .. '/fmt.skel'
+  vim.fn.writefile({ 'l_knee: x 0 150;', '', 'begin body', '  (l_hip l_knee)', 'end' }, file)
+  local skel = dofile(here .. '/skel.lua')
+  skel.setup({ cmd = { server }, format_on_save = true })
+  vim.cmd('edit ' .. vim.fn.fnameescape(file))
+  local buf = vim.api.nvim_get_current_buf()
+  local attached = vim.wait(10000, function()
+    for _, client in pairs(get_clients()) do
+      if client.name == 'skel-lsp' and vim.lsp.buf_is_attached(buf, client.id) and client.initialized ~= false then
+        return true
+      end
+    end
+    return false
+  end, 50)
+  check(attached, 'a client for the second project')
+  vim.wait(500) -- let initialize finish
+  vim.api.nvim_buf_set_lines(buf, 1, 1, false, { 'l_ankle: x -20 45;' })
+  vim.api.nvim_buf_set_lines(buf, 4, 5, false, { '  (l_hip   l_knee  l_ankle)' })
+  out('# changedtick ' .. vim.api.nvim_buf_get_var(buf, 'changedtick'))
+  vim.cmd('write')
+  local written = vim.fn.readfile(file)
+  local want = { 'l_knee:  x   0 150;', 'l_ankle: x -20  45;', '', 'begin body', '  (l_hip l_knee l_ankle)', 'end' }
+  check(vim.deep_equal(written, want), 'format on save writes the edit, formatted (got: ' .. table.concat(written, ' | ') .. ')')
+  vim.fn.delete(root, 'rf')
 end
 
 local ok, err = pcall(run)

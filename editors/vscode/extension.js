@@ -5,6 +5,7 @@
 // build step between them.
 'use strict';
 
+const fs = require('fs');
 const os = require('os');
 const path = require('path');
 const vscode = require('vscode');
@@ -20,6 +21,8 @@ const WATCHED = ['**/*.skel', '**/*.coords', '**/*.moves'];
 let client;
 /** @type {vscode.LogOutputChannel | undefined} */
 let outputChannel;
+/** @type {vscode.OutputChannel | undefined} */
+let traceOutputChannel;
 /** Serialises start, stop and restart, so that a restart during a start waits for it. */
 let pending = Promise.resolve();
 
@@ -43,6 +46,27 @@ function serverCommand(configured, workspaceFolder) {
     return path.resolve(workspaceFolder, value);
   }
   return value;
+}
+
+/**
+ * The executable file a command names (a path, or a name looked up on PATH), or undefined.
+ * Checked before starting so that a missing server gets one notification, ours, with the way
+ * to the setting (vscode-languageclient adds its own when its start fails).
+ * @param {string} command
+ * @returns {string | undefined}
+ */
+function findExecutable(command) {
+  const candidates = command.includes('/')
+    ? [command]
+    : (process.env.PATH || '').split(path.delimiter).filter(Boolean).map((dir) => path.join(dir, command));
+  return candidates.find((file) => {
+    try {
+      fs.accessSync(file, fs.constants.X_OK);
+      return fs.statSync(file).isFile();
+    } catch {
+      return false;
+    }
+  });
 }
 
 /** @returns {string} */
@@ -74,8 +98,11 @@ function createClient(command) {
       // changes on disk, and re-checks the open scripts that move the figure.
       fileEvents: WATCHED.map((glob) => vscode.workspace.createFileSystemWatcher(glob)),
     },
-    // The server's standard error and, with `skel.trace.server`, the trace of every message.
+    // The server's standard error and the client's log.
     outputChannel,
+    // `skel.trace.server` writes here: a plain channel shows every line, where the log
+    // channel above would hide the trace unless its log level were set to Trace.
+    traceOutputChannel,
   };
   return new LanguageClient(CLIENT_ID, CLIENT_NAME, serverOptions, clientOptions);
 }
@@ -87,19 +114,24 @@ function createClient(command) {
  */
 async function start() {
   const command = configuredCommand();
+  if (!findExecutable(command)) {
+    outputChannel?.error(`skel-lsp could not be started: ${command} is not an executable file (nor found on PATH)`);
+    // Not awaited: the notification may stay open indefinitely, and restarts must not wait.
+    void reportStartFailure(command);
+    return;
+  }
   const next = createClient(command);
   client = next;
   try {
     await next.start();
   } catch (error) {
+    // vscode-languageclient has shown its own notification and logged the cause.
     if (client === next) {
       client = undefined;
     }
     await next.dispose().catch(() => undefined);
     const message = error instanceof Error ? error.message : String(error);
     outputChannel?.error(`skel-lsp could not be started (${command}): ${message}`);
-    // Not awaited: the notification may stay open indefinitely, and restarts must not wait.
-    void reportStartFailure(command);
   }
 }
 
@@ -109,13 +141,20 @@ async function start() {
  * @returns {Promise<void>}
  */
 async function reportStartFailure(command) {
+  // Notifications show text as it is: no Markdown, so no backticks.
   const choice = await vscode.window.showErrorMessage(
-    `Skel: the language server could not be started (${command}). Install it with ` +
-      '`cargo install --path .` in the skel repository, or set `skel.server.path`.',
+    `Skel: the language server could not be started ("${command}" was not found). Install it ` +
+      'with "cargo install --path ." in the skel repository, or set the skel.server.path setting.',
     'Open Settings',
   );
   if (choice === 'Open Settings') {
-    await vscode.commands.executeCommand('workbench.action.openSettings', 'skel.server.path');
+    // skel.server.path is machine-overridable: in a remote window the User tab does not show
+    // it, the Remote tab does.
+    const remote = vscode.env.remoteName !== undefined;
+    await vscode.commands.executeCommand(
+      remote ? 'workbench.action.openRemoteSettings' : 'workbench.action.openSettings',
+      'skel.server.path',
+    );
   }
 }
 
@@ -159,8 +198,10 @@ function restart() {
  */
 async function activate(context) {
   outputChannel = vscode.window.createOutputChannel(CLIENT_NAME, { log: true });
+  traceOutputChannel = vscode.window.createOutputChannel(`${CLIENT_NAME} Trace`);
   context.subscriptions.push(
     outputChannel,
+    traceOutputChannel,
     vscode.commands.registerCommand('skel.restartServer', restart),
     vscode.workspace.onDidChangeConfiguration((event) => {
       if (event.affectsConfiguration('skel.server.path')) {
@@ -176,4 +217,4 @@ function deactivate() {
   return serialised(stop);
 }
 
-module.exports = { activate, deactivate, serverCommand };
+module.exports = { activate, deactivate, serverCommand, findExecutable };

@@ -15,7 +15,7 @@ const pkg = require('../package.json');
 const EXTENSION = require.resolve('../extension.js');
 
 /** A fresh fake VS Code and language client library, and the extension loaded against them. */
-function load({ settings = {}, failing = new Set(), choice } = {}) {
+function load({ settings = {}, failing = new Set(), crashing = new Set(), choice, remoteName } = {}) {
   const world = {
     settings: { 'server.path': '', ...settings },
     commands: new Map(),
@@ -42,6 +42,7 @@ function load({ settings = {}, failing = new Set(), choice } = {}) {
         return disposable();
       },
     },
+    env: { remoteName },
     window: {
       createOutputChannel(name, options) {
         const channel = { name, options, lines: [], dispose() {} };
@@ -75,7 +76,7 @@ function load({ settings = {}, failing = new Set(), choice } = {}) {
       world.clients.push(this);
     }
     async start() {
-      if (failing.has(this.serverOptions.command)) {
+      if (crashing.has(this.serverOptions.command)) {
         throw new Error(`spawn ${this.serverOptions.command} ENOENT`);
       }
       this.running = true;
@@ -94,11 +95,22 @@ function load({ settings = {}, failing = new Set(), choice } = {}) {
     }
   }
   const languageclient = { LanguageClient, TransportKind: { stdio: 0, ipc: 1, pipe: 2, socket: 3 } };
+  // `failing` commands are not installed: no file for them, on PATH or at their path.
+  const fakeFs = {
+    constants: { X_OK: 1 },
+    accessSync(file) {
+      if (failing.has(file) || failing.has(path.basename(file))) {
+        throw new Error(`ENOENT: ${file}`);
+      }
+    },
+    statSync: () => ({ isFile: () => true }),
+  };
 
   const originalLoad = Module._load;
   Module._load = function (request, parent, isMain) {
     if (request === 'vscode') return vscode;
     if (request === 'vscode-languageclient/node') return languageclient;
+    if (request === 'fs' && parent?.filename === EXTENSION) return fakeFs;
     return originalLoad.call(this, request, parent, isMain);
   };
   try {
@@ -141,10 +153,15 @@ test('activation starts skel-lsp over stdio for every language, watching every k
   assert.ok(client.clientOptions.documentSelector.some((s) => s.scheme === 'file' && s.language === 'skel-coords'));
   assert.ok(client.clientOptions.documentSelector.some((s) => s.scheme === 'file' && s.language === 'skel-moves'));
   assert.deepEqual(client.clientOptions.synchronize.fileEvents.map((f) => f.glob), ['**/*.skel', '**/*.coords', '**/*.moves']);
-  assert.equal(w.channels.length, 1);
+  assert.equal(w.channels.length, 2);
   assert.equal(client.clientOptions.outputChannel, w.channels[0]);
   assert.deepEqual(w.channels[0].options, { log: true });
+  // The trace goes to a plain channel, which shows every line whatever the log level.
+  assert.equal(client.clientOptions.traceOutputChannel, w.channels[1]);
+  assert.equal(w.channels[1].options, undefined);
+  assert.equal(w.channels[1].name, 'Skel Language Server Trace');
   assert.ok(w.context.subscriptions.includes(w.channels[0]));
+  assert.ok(w.context.subscriptions.includes(w.channels[1]));
 });
 
 test('every contributed command is registered, and only those', async () => {
@@ -181,22 +198,39 @@ test('skel.server.path is used, and changing it restarts the server', async () =
   assert.equal(w.clients.length, 2);
 });
 
-test('a server that cannot start is reported, and a restart can try again', async () => {
+test('a server that is not installed is reported once, and a restart can try again', async () => {
   const w = load({ failing: new Set(['skel-lsp']), choice: 'Open Settings' });
   await w.extension.activate(w.context); // does not throw
   assert.equal(w.running().length, 0);
-  assert.equal(w.clients[0].disposed, 1);
+  assert.equal(w.clients.length, 0, 'no client is started, so it adds no notification of its own');
   assert.equal(w.errors.length, 1);
   assert.match(w.errors[0].message, /cargo install --path \./);
   assert.match(w.errors[0].message, /skel\.server\.path/);
+  assert.doesNotMatch(w.errors[0].message, /`/, 'notifications show backticks as they are');
   assert.deepEqual(w.errors[0].items, ['Open Settings']);
   await until(() => w.executed.length > 0, 'Open Settings');
   assert.deepEqual(w.executed, [['workbench.action.openSettings', 'skel.server.path']]);
-  assert.ok(w.channels[0].lines.some((l) => l.startsWith('error:') && l.includes('ENOENT')));
+  assert.ok(w.channels[0].lines.some((l) => l.startsWith('error:') && l.includes('not an executable')));
   // The user points the setting at a server; the restart that follows starts it.
   w.changeSetting('server.path', '/usr/local/bin/skel-lsp');
   await until(() => w.running().length === 1, 'the restart');
   assert.equal(w.running()[0].serverOptions.command, '/usr/local/bin/skel-lsp');
+});
+
+test('in a remote window, Open Settings goes to the Remote tab (the setting is machine-overridable)', async () => {
+  const w = load({ failing: new Set(['skel-lsp']), choice: 'Open Settings', remoteName: 'ssh-remote' });
+  await w.extension.activate(w.context);
+  await until(() => w.executed.length > 0, 'Open Settings');
+  assert.deepEqual(w.executed, [['workbench.action.openRemoteSettings', 'skel.server.path']]);
+});
+
+test('a server that fails as it starts adds no notification to the client library\'s', async () => {
+  const w = load({ crashing: new Set(['skel-lsp']) });
+  await w.extension.activate(w.context);
+  assert.equal(w.running().length, 0);
+  assert.equal(w.clients[0].disposed, 1);
+  assert.equal(w.errors.length, 0);
+  assert.ok(w.channels[0].lines.some((l) => l.startsWith('error:') && l.includes('ENOENT')));
 });
 
 test('an error notification left open does not hold up a restart', async () => {

@@ -60,9 +60,11 @@ test('the skeleton language configuration: brackets, indentation on begin/end, f
   for (const line of ['  endless', '  end_effector', '  spine']) {
     assert.ok(!decrease.test(line), `no outdent of ${JSON.stringify(line)}`);
   }
+  // Compounds fold by the server's folding ranges (and by indentation without it): a `begin`
+  // marker would make every compound a minimap section header (`pelvis /*…`).
   const start = new RegExp(config.folding.markers.start);
   const end = new RegExp(config.folding.markers.end);
-  assert.ok(start.test('  begin spine') && end.test('  end /* spine */'));
+  assert.ok(!start.test('  begin spine') && !end.test('  end /* spine */'));
   assert.ok(start.test('/* #region arms */') && end.test('/* #endregion */'));
   const word = new RegExp(config.wordPattern, 'g');
   assert.deepEqual('l_elbow: x -150 0 épaule'.match(word), ['l_elbow', 'x', '-150', '0', 'épaule']);
@@ -146,14 +148,18 @@ test('the restart command and activation', () => {
   for (const c of contributes.commands) assert.ok(source.includes(`'${c.command}'`), c.command);
 });
 
-test('configuration defaults: format on save and semantic highlighting for skeletons and coordinates', () => {
-  // Scripts have neither: skelfmt does not format them and the grammar colours them.
-  assert.equal(contributes.configurationDefaults['[skel-moves]'], undefined);
-  for (const language of contributes.languages.filter((l) => l.id !== 'skel-moves')) {
+test('configuration defaults: format on save and semantic highlighting for skeletons and coordinates; a fixed indentation for all three', () => {
+  for (const language of contributes.languages) {
     const defaults = contributes.configurationDefaults[`[${language.id}]`];
     assert.ok(defaults, language.id);
-    assert.equal(defaults['editor.formatOnSave'], true);
-    assert.equal(defaults['editor.semanticHighlighting.enabled'], true);
+    // VS Code's indentation guess ("Spaces: 3" from block comments) must not re-indent.
+    assert.equal(defaults['editor.detectIndentation'], false, language.id);
+    assert.equal(defaults['editor.tabSize'], 2, language.id);
+    assert.equal(defaults['editor.insertSpaces'], true, language.id);
+    // Scripts are neither formatted (skelfmt does not format them) nor semantically coloured.
+    const formatted = language.id !== 'skel-moves';
+    assert.equal(defaults['editor.formatOnSave'], formatted ? true : undefined, language.id);
+    assert.equal(defaults['editor.semanticHighlighting.enabled'], formatted ? true : undefined, language.id);
   }
 });
 
@@ -195,7 +201,7 @@ test('the script language configuration: indentation and folding on repeat/toget
   }
   const start = new RegExp(config.folding.markers.start);
   const end = new RegExp(config.folding.markers.end);
-  assert.ok(start.test('  repeat 3') && start.test('together over 4') && end.test('  end'));
-  assert.ok(!start.test('  bend repeat_joint x 1') && !end.test('  endless'));
+  // Blocks fold by the server's folding ranges: no markers, so no minimap section headers.
+  assert.ok(!start.test('  repeat 3') && !start.test('together over 4') && !end.test('  end'));
   assert.ok(start.test('/* #region wave */') && end.test('/* #endregion */'));
 });
