@@ -21,7 +21,7 @@ const WATCHED = ['**/*.skel', '**/*.coords', '**/*.moves'];
 let client;
 /** @type {vscode.LogOutputChannel | undefined} */
 let outputChannel;
-/** @type {vscode.OutputChannel | undefined} */
+/** @type {vscode.LogOutputChannel | undefined} */
 let traceOutputChannel;
 /** Serialises start, stop and restart, so that a restart during a start waits for it. */
 let pending = Promise.resolve();
@@ -100,8 +100,8 @@ function createClient(command) {
     },
     // The server's standard error and the client's log.
     outputChannel,
-    // `skel.trace.server` writes here: a plain channel shows every line, where the log
-    // channel above would hide the trace unless its log level were set to Trace.
+    // `skel.trace.server` writes here, its own channel so that its log level can be Trace
+    // without flooding the log above (see traceHint).
     traceOutputChannel,
   };
   return new LanguageClient(CLIENT_ID, CLIENT_NAME, serverOptions, clientOptions);
@@ -120,6 +120,7 @@ async function start() {
     void reportStartFailure(command);
     return;
   }
+  traceHint();
   const next = createClient(command);
   client = next;
   try {
@@ -132,6 +133,22 @@ async function start() {
     await next.dispose().catch(() => undefined);
     const message = error instanceof Error ? error.message : String(error);
     outputChannel?.error(`skel-lsp could not be started (${command}): ${message}`);
+  }
+}
+
+/**
+ * vscode-languageclient sends the trace only while the trace channel's log level is Trace,
+ * whatever `skel.trace.server` says, and no API can set that level: say so in the log when
+ * the setting asks for a trace that would not come.
+ */
+function traceHint() {
+  const trace = vscode.workspace.getConfiguration('skel').get('trace.server', 'off');
+  const traceLevel = vscode.LogLevel ? vscode.LogLevel.Trace : 1;
+  if (trace !== 'off' && traceOutputChannel?.logLevel !== traceLevel) {
+    outputChannel?.info(
+      `skel.trace.server is "${trace}": the trace appears in the "${CLIENT_NAME} Trace" output ` +
+        'channel once its log level is Trace (the gear icon of that channel, or Developer: Set Log Level...)',
+    );
   }
 }
 
@@ -198,7 +215,7 @@ function restart() {
  */
 async function activate(context) {
   outputChannel = vscode.window.createOutputChannel(CLIENT_NAME, { log: true });
-  traceOutputChannel = vscode.window.createOutputChannel(`${CLIENT_NAME} Trace`);
+  traceOutputChannel = vscode.window.createOutputChannel(`${CLIENT_NAME} Trace`, { log: true });
   context.subscriptions.push(
     outputChannel,
     traceOutputChannel,

@@ -12,6 +12,11 @@ const os = require('node:os');
 const path = require('node:path');
 
 const pkg = require('../package.json');
+
+// The PATH the extension searches: nothing is really installed there, the fake fs decides.
+// (Each test file runs in its own process.)
+const FAKE_PATH = '/fake/bin';
+process.env.PATH = FAKE_PATH;
 const EXTENSION = require.resolve('../extension.js');
 
 /** A fresh fake VS Code and language client library, and the extension loaded against them. */
@@ -99,7 +104,8 @@ function load({ settings = {}, failing = new Set(), crashing = new Set(), choice
   const fakeFs = {
     constants: { X_OK: 1 },
     accessSync(file) {
-      if (failing.has(file) || failing.has(path.basename(file))) {
+      // A bare name is missing from PATH (here FAKE_PATH), not from every folder.
+      if (failing.has(file) || (path.dirname(file) === FAKE_PATH && failing.has(path.basename(file)))) {
         throw new Error(`ENOENT: ${file}`);
       }
     },
@@ -156,9 +162,9 @@ test('activation starts skel-lsp over stdio for every language, watching every k
   assert.equal(w.channels.length, 2);
   assert.equal(client.clientOptions.outputChannel, w.channels[0]);
   assert.deepEqual(w.channels[0].options, { log: true });
-  // The trace goes to a plain channel, which shows every line whatever the log level.
+  // The trace has its own log channel (whose level must be Trace for the trace to come).
   assert.equal(client.clientOptions.traceOutputChannel, w.channels[1]);
-  assert.equal(w.channels[1].options, undefined);
+  assert.deepEqual(w.channels[1].options, { log: true });
   assert.equal(w.channels[1].name, 'Skel Language Server Trace');
   assert.ok(w.context.subscriptions.includes(w.channels[0]));
   assert.ok(w.context.subscriptions.includes(w.channels[1]));
@@ -215,6 +221,15 @@ test('a server that is not installed is reported once, and a restart can try aga
   w.changeSetting('server.path', '/usr/local/bin/skel-lsp');
   await until(() => w.running().length === 1, 'the restart');
   assert.equal(w.running()[0].serverOptions.command, '/usr/local/bin/skel-lsp');
+});
+
+test('a trace asked for but not visible is explained in the log', async () => {
+  const w = load({ settings: { 'trace.server': 'verbose' } });
+  await w.extension.activate(w.context);
+  assert.ok(w.channels[0].lines.some((l) => l.startsWith('info:') && l.includes('log level is Trace')));
+  const quiet = load();
+  await quiet.extension.activate(quiet.context);
+  assert.ok(!quiet.channels[0].lines.some((l) => l.includes('log level is Trace')));
 });
 
 test('in a remote window, Open Settings goes to the Remote tab (the setting is machine-overridable)', async () => {
