@@ -28,9 +28,12 @@ pub struct Lsp {
 }
 
 impl Lsp {
-    /// Starts the server.
+    /// Starts the server: this package's `skel-lsp`, or `$SKEL_LSP` when set (to run these
+    /// tests against another build, an older one for instance).
     pub fn start() -> Lsp {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_skel-lsp"))
+        let server =
+            std::env::var_os("SKEL_LSP").unwrap_or_else(|| env!("CARGO_BIN_EXE_skel-lsp").into());
+        let mut child = Command::new(server)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -214,12 +217,14 @@ impl Lsp {
             .unwrap_or_default()
     }
 
-    /// `shutdown` then `exit`; the process must end with status 0.
-    pub fn shut_down(mut self) {
+    /// `shutdown` then `exit`; the process must end with status 0. Returns what the server
+    /// wrote on standard error.
+    pub fn shut_down(mut self) -> String {
         self.call("shutdown", Value::Null);
         self.notify("exit", Value::Null);
         let status = self.exit_status().expect("the server exits after `exit`");
         assert_eq!(status.code(), Some(0));
+        self.stderr()
     }
 }
 

@@ -31,7 +31,7 @@ fn a_change_whose_version_skips_is_applied_at_once() {
     // (version, the needle the insertion goes after, what is inserted)
     let steps = [
         (4, "l_hip: x -120 30;\n", "l_ankle: x -20 45;\n"),
-        (5, "l_knee", " l_ankle"),
+        (5, "(l_hip l_knee", " l_ankle"),
         (20, "begin body\n", "/* feet */ "),
     ];
     for (version, after, insert) in steps {

@@ -2,43 +2,48 @@
 //! not ASCII.
 
 use crate::client::*;
+use serde_json::json;
 
-const LEG: &str = "l_knee: x 0 150;\n\nbegin body\n  (l_hip l_knee l_ankle)\nend\n";
-/// Coordinates for some of the joints only: the others are warned about, in the skeleton.
-const SOME_COORDS: &str = "body: 0 1 0;\nl_hip: 0.09 0.92 0;\n";
+const LEG: &str = "l_knee: x 0 150;\n\nbegin body\n  (l_hip l_knee)\nend\n";
+const COORDS: &str = "body: 0 1 0;\nl_hip: 0.09 0.92 0;\nl_knee: 0.09 0.5 0.01;\n";
+
+/// The hover of `l_knee` in the open skeleton.
+fn hover(lsp: &mut Lsp, uri: &str) -> String {
+    let result = lsp.call(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": uri}, "position": pos(LEG, "l_knee", 1)}),
+    );
+    result["contents"]["value"]
+        .as_str()
+        .unwrap_or_default()
+        .to_string()
+}
 
 /// Neovim 0.7 sends no `didChangeWatchedFiles`: a coordinate file deleted on disk must stop
-/// counting at the next analysis (it used to be used for ever).
+/// counting at the next request (it used to be used for ever), and count again when it is
+/// back. The hover shows a joint's initial coordinates only when the file gives them.
 #[test]
 fn a_deleted_coordinate_file_stops_counting_without_a_notification() {
     let dir = tempfile::tempdir().unwrap();
     let skel = dir.path().join("leg.skel");
     let coords = dir.path().join("leg.coords");
     std::fs::write(&skel, LEG).unwrap();
-    std::fs::write(&coords, SOME_COORDS).unwrap();
-    let with = expected_skeleton_diagnostics(LEG, Some(SOME_COORDS));
-    let without = expected_skeleton_diagnostics(LEG, None);
-    assert_ne!(
-        with, without,
-        "the coordinates make a difference to the skeleton's diagnostics"
-    );
-
+    std::fs::write(&coords, COORDS).unwrap();
     let uri = file_uri(&skel);
     let mut lsp = Lsp::start();
     lsp.initialize_plain();
     lsp.open(&uri, LEG, 1);
-    assert_eq!(published(&lsp.diagnostics(&uri, Some(1))), with);
+    let with = hover(&mut lsp, &uri);
+    assert!(with.contains("0.01"), "{with}");
     std::fs::remove_file(&coords).unwrap();
-    let text = format!("{LEG}/* edited */\n");
-    lsp.change(&uri, 2, None, &text);
-    assert_eq!(
-        published(&lsp.diagnostics(&uri, Some(2))),
-        expected_skeleton_diagnostics(&text, None)
+    let without = hover(&mut lsp, &uri);
+    assert!(
+        without.contains("l_knee") && !without.contains("0.01"),
+        "{without}"
     );
-    // And it counts again when it comes back, changed.
-    std::fs::write(&coords, SOME_COORDS).unwrap();
-    lsp.change(&uri, 3, None, LEG);
-    assert_eq!(published(&lsp.diagnostics(&uri, Some(3))), with);
+    std::fs::write(&coords, COORDS.replace("0.01", "0.02")).unwrap();
+    let back = hover(&mut lsp, &uri);
+    assert!(back.contains("0.02"), "{back}");
     lsp.shut_down();
 }
 

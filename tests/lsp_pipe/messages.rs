@@ -11,6 +11,15 @@ fn still_answers(lsp: &mut Lsp) {
     assert!(response.get("result").is_some(), "{response}");
 }
 
+/// A body framed with its true length, whatever its bytes.
+fn framed_bytes(body: &[u8]) -> Vec<u8> {
+    [
+        format!("Content-Length: {}\r\n\r\n", body.len()).as_bytes(),
+        body,
+    ]
+    .concat()
+}
+
 #[test]
 fn undecodable_messages_are_answered_and_skipped() {
     let mut lsp = Lsp::start();
@@ -19,11 +28,7 @@ fn undecodable_messages_are_answered_and_skipped() {
     let cases: Vec<(Vec<u8>, i64, Value)> = vec![
         (framed("{not json"), -32700, Value::Null),
         (
-            [
-                &b"Content-Length: 40\r\n\r\n"[..],
-                b"{\"jsonrpc\":\"2.0\",\"id\":901,\"method\":\"\xff\"}",
-            ]
-            .concat(),
+            framed_bytes(b"{\"jsonrpc\":\"2.0\",\"id\":901,\"method\":\"\xff\"}"),
             -32700,
             json!(901),
         ),
@@ -85,7 +90,8 @@ fn an_oversized_message_is_skipped_and_logged() {
             .contains("99999999999 bytes is over the limit of 67108864 bytes"),
         "{log}"
     );
-    lsp.shut_down();
+    let stderr = lsp.shut_down();
+    assert!(stderr.contains("over the limit"), "{stderr}");
 }
 
 #[test]

@@ -13,12 +13,11 @@
 use crate::convert::{self, Sources};
 use crate::line_index::{Encoding, LineIndex};
 use crate::state::{
-    self, is_script, key_of, script_candidates, script_key, side_of, uri_of, Document, Key,
-    ScriptFigure, Source, State,
+    self, is_script, key_of, script_key, side_of, uri_of, Document, Key, ScriptFigure, Source,
+    State,
 };
 use skel_ide::{Analysis, ScriptAnalysis, Side};
 use std::sync::{Arc, Mutex, MutexGuard};
-use std::time::Duration;
 use tower_lsp_server::jsonrpc::{Error, ErrorCode, Result};
 use tower_lsp_server::ls_types::*;
 use tower_lsp_server::{Client, LanguageServer};
@@ -32,7 +31,7 @@ pub struct Backend {
 pub(crate) struct Snapshot {
     key: Key,
     /// The figure's generation the analysis is of.
-    generation: u64,
+    pub(crate) generation: u64,
     /// Whether a file on disk had changed unannounced (the analysis is of the new text, and
     /// the figure's diagnostics need publishing again).
     disk_changed: bool,
@@ -57,7 +56,7 @@ impl Snapshot {
 /// A script's analysis against its figure, with the sources it was made from.
 pub(crate) struct ScriptSnapshot {
     uri: Uri,
-    script: Source,
+    pub(crate) script: Source,
     analysis: Arc<ScriptAnalysis>,
     /// The figure's snapshot when it is files (not a bundled figure).
     figure: Option<Snapshot>,
