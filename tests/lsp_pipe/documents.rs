@@ -72,3 +72,41 @@ fn a_stale_version_is_dropped() {
     assert_eq!(apply_edits(LEG, &edits), canonical(LEG));
     lsp.shut_down();
 }
+
+/// E0015's squiggle covers the declaration's last token, and its quick fix inserts the `;`.
+#[test]
+fn a_missing_semicolon_is_squiggled_on_the_last_token_and_fixed() {
+    let dir = tempfile::tempdir().unwrap();
+    let uri = file_uri(&dir.path().join("semi.skel"));
+    let text = "l_knee: x 0 150\n\nbegin body\n  (l_hip l_knee)\nend\n";
+    let mut lsp = Lsp::start();
+    lsp.initialize_plain();
+    lsp.open(&uri, text, 1);
+    let published = lsp.diagnostics(&uri, Some(1));
+    let e0015 = published["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["code"] == "E0015")
+        .cloned()
+        .expect("E0015");
+    let at = text.find("150").unwrap();
+    assert_eq!(
+        e0015["range"],
+        json!({"start": position(text, at), "end": position(text, at + 3)})
+    );
+    let actions = lsp.call(
+        "textDocument/codeAction",
+        json!({"textDocument": {"uri": uri}, "range": e0015["range"], "context": {"diagnostics": [e0015]}}),
+    );
+    let fix = actions
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|a| a["title"] == "Insert `;`")
+        .expect("the quick fix");
+    assert_eq!(fix["kind"], "quickfix");
+    let fixed = apply_edits(text, &fix["edit"]["changes"][&uri]);
+    assert_eq!(fixed, text.replacen("150", "150;", 1));
+    lsp.shut_down();
+}
