@@ -390,10 +390,10 @@ pub fn normalise_uris(params: &mut Value) {
             Value::Object(map) => {
                 for (key, v) in map.iter_mut() {
                     match v {
-                        Value::String(s) if URI_FIELDS.contains(&key.as_str()) => {
-                            if s.parse::<Uri>().is_err() {
-                                *s = encode_uri(s);
-                            }
+                        Value::String(s)
+                            if URI_FIELDS.contains(&key.as_str()) && s.parse::<Uri>().is_err() =>
+                        {
+                            *s = encode_uri(s);
                         }
                         Value::Object(_) | Value::Array(_) => stack.push(v),
                         _ => {}
