@@ -13,7 +13,9 @@ use std::fmt;
 use std::ops::Range;
 
 mod codes;
+mod decimal;
 pub use codes::Code;
+pub use decimal::{decimal, number};
 
 /// Identifies a source file among those a front end has loaded. Front ends own the mapping
 /// from ids to paths and texts; lower layers just carry the id they were given.

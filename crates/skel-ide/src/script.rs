@@ -514,7 +514,7 @@ pub fn script_completions(analysis: &ScriptAnalysis, offset: usize) -> Vec<Compl
             } else if !pending_value {
                 for p in spec.params {
                     if !given.contains(&p.name) {
-                        let rank = if matches!(p.default, motor::Default::Required) {
+                        let rank = if matches!(p.default, motor::ParamDefault::Required) {
                             0
                         } else {
                             1

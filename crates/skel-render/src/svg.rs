@@ -2,17 +2,12 @@
 //! browser (SMIL, discrete visibility per frame, looping).
 
 use crate::scene::{Anchor, Picture, Prim};
+use skel_diagnostics::decimal;
 use std::fmt::Write;
 
 /// A number for SVG: two decimals at most, no trailing zeros.
 fn n(v: f64) -> String {
-    let s = format!("{v:.2}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
-    } else {
-        s.to_string()
-    }
+    decimal(v, 2)
 }
 
 fn escape(text: &str) -> String {
@@ -119,29 +114,30 @@ pub fn to_animated_svg(shared: &Picture, frames: &[Vec<Prim>], fps: f64, title: 
         let (values, times) = if count == 1 {
             ("visible".to_string(), "0".to_string())
         } else if i == 0 {
-            ("visible;hidden".to_string(), format!("0;{}", fmt_time(t1)))
+            (
+                "visible;hidden".to_string(),
+                format!("0;{}", decimal(t1, 6)),
+            )
         } else if i + 1 == count {
-            ("hidden;visible".to_string(), format!("0;{}", fmt_time(t0)))
+            (
+                "hidden;visible".to_string(),
+                format!("0;{}", decimal(t0, 6)),
+            )
         } else {
             (
                 "hidden;visible;hidden".to_string(),
-                format!("0;{};{}", fmt_time(t0), fmt_time(t1)),
+                format!("0;{};{}", decimal(t0, 6), decimal(t1, 6)),
             )
         };
         let _ = writeln!(
             out,
             "<g id=\"f{i}\" visibility=\"{}\"><animate attributeName=\"visibility\" calcMode=\"discrete\" values=\"{values}\" keyTimes=\"{times}\" dur=\"{}s\" repeatCount=\"indefinite\"/>",
             if i == 0 { "visible" } else { "hidden" },
-            fmt_time(total)
+            decimal(total, 6)
         );
         prims(&mut out, frame);
         out.push_str("</g>\n");
     }
     out.push_str("</svg>\n");
     out
-}
-
-fn fmt_time(t: f64) -> String {
-    let s = format!("{t:.6}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }

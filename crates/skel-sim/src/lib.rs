@@ -36,7 +36,6 @@ pub use processor::{
 pub mod motor;
 pub mod run;
 pub mod script;
-pub mod walk;
 
 pub use run::{run_program, FrameSink, RunOptions};
 pub use script::{check_script, Op, Program, ScriptOptions};

@@ -13,7 +13,7 @@
 use crate::motor::MotorRun;
 use crate::processor::{Limit, LimitKind, Outcome, Processor, Refusal, Request};
 use crate::script::{Op, Program};
-use skel_diagnostics::{Code, Diagnostic, Label, Severity, Span};
+use skel_diagnostics::{number, Code, Diagnostic, Label, Severity, Span};
 pub use skel_frames::FrameSink;
 use std::collections::HashMap;
 
@@ -175,8 +175,8 @@ impl Runner<'_> {
         let message = format!(
             "`{}` turned {}° of the {}° asked",
             describe(request, figure),
-            round(progress.applied),
-            round(request.degrees)
+            number(progress.applied),
+            number(request.degrees)
         );
         let d = self.limit_diagnostic(message, span, limit);
         self.report(d);
@@ -189,7 +189,7 @@ impl Runner<'_> {
             LimitKind::Range { axis, bound } => {
                 format!(
                     "`{name}` reached its limit of {}° about {axis}",
-                    round(bound)
+                    number(bound)
                 )
             }
             LimitKind::Undeclared => {
@@ -223,7 +223,7 @@ impl Runner<'_> {
                 ),
                 Label::new(
                     span,
-                    format!("`{}` is {} off the axis", name(pivot), round(distance)),
+                    format!("`{}` is {} off the axis", name(pivot), number(distance)),
                 ),
             )
             .with_help(
@@ -314,25 +314,14 @@ struct Progress {
 pub fn describe(request: &Request, figure: &skel_model::Figure) -> String {
     let name = figure.name(request.joint);
     if request.about.is_empty() {
-        format!("bend {name} {} {}", request.axis, round(request.degrees))
+        format!("bend {name} {} {}", request.axis, number(request.degrees))
     } else {
         let about: Vec<&str> = request.about.iter().map(|&p| figure.name(p)).collect();
         format!(
             "pivot {name} about {} {} {}",
             about.join(" "),
             request.axis,
-            round(request.degrees)
+            number(request.degrees)
         )
-    }
-}
-
-/// A number for a message: at most six decimals, no trailing zeros.
-pub fn round(v: f64) -> String {
-    let s = format!("{v:.6}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
-    } else {
-        s.to_string()
     }
 }

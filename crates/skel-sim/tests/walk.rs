@@ -223,7 +223,7 @@ fn planned_stride(sim: &Processor, script: &str) -> f64 {
     let Some(skel_sim::Op::Call { call, .. }) = program.ops.first() else {
         panic!("a motor program call")
     };
-    skel_sim::walk::Plan::new(sim.figure(), skel_sim::walk::gait_of(call))
+    skel_sim::motor::walk::Plan::new(sim.figure(), skel_sim::motor::walk::gait_of(call))
         .unwrap()
         .stride
 }

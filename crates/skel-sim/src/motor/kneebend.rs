@@ -1,151 +1,9 @@
-//! Motor programs: procedures that move a figure through the movement processor's one
-//! primitive, called from scripts by name with parameters (`kneebend depth 40 over 20`).
-//!
-//! A motor program only issues [`Request`]s, so the processor enforces every constraint and
-//! the integrity of the skeleton for it. Each program has a [`Spec`]: its parameters, their
-//! kinds and defaults, which the script checker uses to check a call before anything runs.
+//! `kneebend`, the paper's worked example of support by global pivots.
 
+use super::{Call, MotorRun, Param, ParamDefault, ParamKind, Spec};
 use crate::processor::{Limit, Processor, Refusal, Request};
+use skel_diagnostics::number;
 use skel_model::{AngleRange, Axis, Figure, JointId};
-
-/// What a parameter takes.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ParamKind {
-    /// A number in `min..=max`.
-    Number { min: f64, max: f64 },
-    /// This many joint names.
-    Joints(usize),
-}
-
-/// A parameter's value when a call leaves it out.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Default {
-    Required,
-    Number(f64),
-    /// Joints of these names, if the figure has them.
-    Joints(&'static [&'static str]),
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Param {
-    pub name: &'static str,
-    pub kind: ParamKind,
-    pub default: Default,
-    pub help: &'static str,
-}
-
-impl Param {
-    pub fn default_value(&self, figure: &Figure) -> Option<Arg> {
-        match self.default {
-            Default::Required => None,
-            Default::Number(v) => Some(Arg::Number(v)),
-            Default::Joints(names) => names
-                .iter()
-                .map(|n| figure.joint(n))
-                .collect::<Option<Vec<_>>>()
-                .map(Arg::Joints),
-        }
-    }
-
-    pub fn default_names(&self) -> &'static [&'static str] {
-        match self.default {
-            Default::Joints(names) => names,
-            _ => &[],
-        }
-    }
-}
-
-/// A checked parameter value.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Arg {
-    Number(f64),
-    Joints(Vec<JointId>),
-}
-
-impl Arg {
-    pub fn number(&self) -> f64 {
-        match self {
-            Arg::Number(v) => *v,
-            Arg::Joints(_) => unreachable!("checked against the spec"),
-        }
-    }
-
-    pub fn joints(&self) -> &[JointId] {
-        match self {
-            Arg::Joints(j) => j,
-            Arg::Number(_) => unreachable!("checked against the spec"),
-        }
-    }
-}
-
-/// A checked call: every parameter has a value, in the spec's order.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Call {
-    pub spec: &'static Spec,
-    pub args: Vec<Arg>,
-    pub frames: u32,
-}
-
-/// One frame's work of a running motor program.
-pub trait MotorRun {
-    /// Issues the requests of frame `frame` (0-based) of the call's frames.
-    fn step(&mut self, sim: &mut Processor, frame: u32) -> Result<(), (Request, Refusal)>;
-    /// After the last frame: how the program fell short of what was asked, if it did, and
-    /// the constraint that stopped it.
-    fn shortfall(&self) -> Option<(String, Limit)>;
-}
-
-/// A motor program.
-#[derive(Debug)]
-pub struct Spec {
-    pub name: &'static str,
-    pub summary: &'static str,
-    pub params: &'static [Param],
-    /// Figure-dependent checks the parameters' kinds cannot express.
-    pub validate: fn(&Call, &Figure) -> Result<(), String>,
-    pub start: fn(&Call, &Processor) -> Box<dyn MotorRun>,
-    /// How many frames a call makes without `over` (None: one).
-    pub frames: Option<fn(&Call, &Figure) -> u32>,
-}
-
-/// Programs are equal when their names are: there is one spec per name.
-impl PartialEq for Spec {
-    fn eq(&self, other: &Spec) -> bool {
-        self.name == other.name
-    }
-}
-
-impl Spec {
-    /// `depth DEGREES [lean DEGREES] ...`, for help texts.
-    pub fn usage(&self) -> String {
-        let mut parts = Vec::new();
-        for p in self.params {
-            let value = match p.kind {
-                ParamKind::Number { .. } => "N".to_string(),
-                ParamKind::Joints(n) => vec!["JOINT"; n].join(" "),
-            };
-            parts.push(match p.default {
-                Default::Required => format!("{} {value}", p.name),
-                _ => format!("[{} {value}]", p.name),
-            });
-        }
-        parts.push("[over FRAMES]".to_string());
-        parts.join(" ")
-    }
-}
-
-impl std::fmt::Debug for dyn MotorRun {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("MotorRun")
-    }
-}
-
-/// Every motor program, by name.
-pub static PROGRAMS: &[&Spec] = &[&KNEEBEND, &crate::walk::WALK, &crate::walk::TRIPOD];
-
-pub fn find(name: &str) -> Option<&'static Spec> {
-    PROGRAMS.iter().copied().find(|p| p.name == name)
-}
 
 /// The paper's worked example: "the body is pivoted forward about the ankles, backward at
 /// the knees, and forward at the hips. The result is that the feet remain stationary and the
@@ -157,31 +15,31 @@ pub static KNEEBEND: Spec = Spec {
         Param {
             name: "depth",
             kind: ParamKind::Number { min: -180.0, max: 180.0 },
-            default: Default::Required,
+            default: ParamDefault::Required,
             help: "how far the knees bend, in degrees (negative: straighten up again)",
         },
         Param {
             name: "lean",
             kind: ParamKind::Number { min: -90.0, max: 90.0 },
-            default: Default::Number(0.0),
+            default: ParamDefault::Number(0.0),
             help: "how far the trunk leans forward at the hips, in degrees",
         },
         Param {
             name: "ankles",
             kind: ParamKind::Joints(2),
-            default: Default::Joints(&["l_ankle", "r_ankle"]),
+            default: ParamDefault::Joints(&["l_ankle", "r_ankle"]),
             help: "the two ankles",
         },
         Param {
             name: "knees",
             kind: ParamKind::Joints(2),
-            default: Default::Joints(&["l_knee", "r_knee"]),
+            default: ParamDefault::Joints(&["l_knee", "r_knee"]),
             help: "the two knees",
         },
         Param {
             name: "hips",
             kind: ParamKind::Joints(2),
-            default: Default::Joints(&["l_hip", "r_hip"]),
+            default: ParamDefault::Joints(&["l_hip", "r_hip"]),
             help: "the two hips",
         },
     ],
@@ -202,7 +60,7 @@ fn validate_kneebend(call: &Call, figure: &Figure) -> Result<(), String> {
             figure.name(body)
         ));
     }
-    for &knee in call.args[3].joints() {
+    for &knee in call.arg("knees").joints() {
         if figure.axes[knee as usize].get(KNEEBEND_AXIS).is_none() {
             return Err(format!(
                 "`kneebend` bends the knees about x, which `{}` does not declare",
@@ -211,11 +69,7 @@ fn validate_kneebend(call: &Call, figure: &Figure) -> Result<(), String> {
         }
     }
     // Ankles below knees below hips, each pair on two different legs.
-    let [ankles, knees, hips] = [
-        call.args[2].joints(),
-        call.args[3].joints(),
-        call.args[4].joints(),
-    ];
+    let [ankles, knees, hips] = ["ankles", "knees", "hips"].map(|p| call.arg(p).joints());
     for side in 0..2 {
         let (a, k, h) = (ankles[side], knees[side], hips[side]);
         let below =
@@ -247,7 +101,7 @@ struct KneeBend {
 
 fn start_kneebend(call: &Call, sim: &Processor) -> Box<dyn MotorRun> {
     let figure = sim.figure();
-    let knees = call.args[3].joints().to_vec();
+    let knees = call.arg("knees").joints().to_vec();
     // Flexion is the way the first knee's range reaches furthest from the straight leg
     // (angle 0): + for the human (x 0 135).
     let knee = knees[0];
@@ -258,15 +112,15 @@ fn start_kneebend(call: &Call, sim: &Processor) -> Box<dyn MotorRun> {
         Some(AngleRange::Limited { min, max }) if -min > max => -1.0,
         _ => 1.0,
     };
-    let depth = call.args[0].number();
+    let depth = call.arg("depth").number();
     let frames = f64::from(call.frames.max(1));
     Box::new(KneeBend {
         body: figure.root().expect("validated"),
-        ankles: call.args[2].joints().to_vec(),
+        ankles: call.arg("ankles").joints().to_vec(),
         knees,
-        hips: call.args[4].joints().to_vec(),
+        hips: call.arg("hips").joints().to_vec(),
         per_frame: sign * depth / frames,
-        lean_per_frame: sign * call.args[1].number() / frames,
+        lean_per_frame: sign * call.arg("lean").number() / frames,
         requested: depth,
         achieved: 0.0,
         limit: None,
@@ -307,9 +161,9 @@ impl MotorRun for KneeBend {
             (
                 format!(
                     "`kneebend depth {}` bent the knees {}° of the {}° asked",
-                    crate::run::round(self.requested),
-                    crate::run::round(self.achieved),
-                    crate::run::round(self.requested.abs())
+                    number(self.requested),
+                    number(self.achieved),
+                    number(self.requested.abs())
                 ),
                 limit,
             )

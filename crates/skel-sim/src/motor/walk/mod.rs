@@ -1,0 +1,288 @@
+//! Motor programs that walk: `walk` (a biped) and `tripod` (the six-legged dragon), one
+//! framework with two leg groupings.
+//!
+//! The hierarchy is the paper's: a **walk cycle** (a schedule of steps: when each foot
+//! lifts and lands, and where) → per-leg **stance** and **swing** phases (the support point
+//! rolling heel → ball → toe; the swing foot's path) → **joint requests**. Only
+//! [`Processor::bend`] moves the figure, so the processor enforces every constraint and the
+//! skeleton's integrity; a request it shortens is counted and reported, never hidden.
+//!
+//! Each frame:
+//! 1. the *primary* stance leg (the one that landed last, or the trailing leg while it rolls
+//!    over its toe) is driven by **global pivots of `body`** from the ground up: about the
+//!    support point (heel, ball of the foot or toe: the foot's pitch), about the ankle (the
+//!    shank's), the knee (the thigh's) and the hip (the trunk's, kept upright). The support
+//!    point never moves; the body's forward motion emerges from the rotations;
+//! 2. the pelvis rotates and lists by pivots of `pelvis` about the primary hip;
+//! 3. every other leg, and the arms, move by **local bends**: a stance leg's hip, knee and
+//!    ankle bend so that its own support point stays where it is (a closed-form two-link
+//!    solution in the leg's sagittal plane), a swing leg's so that its foot follows its path.
+//!
+//! A turning walk (`turn`, or a target `to_x`/`to_z`) does the same in each stance foot's
+//! own plane: the whole figure turns rigidly about the vertical through a leaf of that foot
+//! until the foot points along +z (the pivots are about `body`'s x, the global x), and back
+//! after; the trunk turns to the path's heading about the supporting hip; each step's foot
+//! is the straight walk's, carried by a rigid motion of the ground plane (see
+//! `Plan::turn_steps`); a supporting leg that does not carry abducts to keep its foot's
+//! place sideways.
+//!
+//! The figure's own coordinates give every length: leg segments, foot geometry and the
+//! ground height are measured from the initial pose. Gait timing and amplitudes follow
+//! published data (Boulic, Magnenat-Thalmann and Thalmann 1990 for the stride, cycle and
+//! support durations and the vertical oscillation; see `docs/walking.md` for the sources
+//! and what is ours).
+
+mod drive;
+mod feet;
+mod geometry;
+mod plan;
+
+pub use drive::Walk;
+pub use plan::Plan;
+
+use crate::motor::{Call, MotorRun, Param, ParamDefault, ParamKind, Spec};
+use crate::processor::Processor;
+use plan::MAX_TURN;
+use skel_model::{Axis, Figure, JointId};
+
+/// One leg's joints. `ball`, `toe` and `heel` are optional: a foot without them (the
+/// dragon's) stays flat on the ground while it supports.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Leg {
+    pub hip: JointId,
+    pub knee: JointId,
+    pub ankle: JointId,
+    pub ball: Option<JointId>,
+    pub toe: Option<JointId>,
+    pub heel: Option<JointId>,
+    /// Legs of one group swing together; the two groups alternate.
+    pub group: usize,
+}
+
+/// What a walk is asked for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gait {
+    pub legs: Vec<Leg>,
+    pub pelvis: Option<JointId>,
+    /// (shoulder, elbow) of the arm on each side, left first: they swing opposite to the legs.
+    pub arms: Option<[(JointId, JointId); 2]>,
+    pub steps: u32,
+    /// Metres to walk instead of `steps` (0: use `steps`).
+    pub distance: f64,
+    /// Step length, figure units (0: 0.76 × the leg length; see docs).
+    pub stride: f64,
+    /// Steps per minute (0: from the stride, by Boulic et al.'s law).
+    pub cadence: f64,
+    pub fps: f64,
+    /// Frames to fit the walk into (`over`; None: as many as `fps` makes).
+    pub frames: Option<u32>,
+    /// Degrees the walk turns each step, + to the left (a counter-clockwise arc seen from
+    /// above); 0: straight ahead.
+    pub turn: f64,
+    /// A point on the ground to walk to along a circular arc, (left, ahead) of the start in
+    /// figure units; it sets the steps, the stride (to fit) and the turn.
+    pub target: Option<(f64, f64)>,
+}
+
+const HUMAN_LEFT: &[&str] = &[
+    "l_hip",
+    "l_knee",
+    "l_ankle",
+    "l_balloffoot",
+    "l_toe",
+    "l_heel",
+];
+const HUMAN_RIGHT: &[&str] = &[
+    "r_hip",
+    "r_knee",
+    "r_ankle",
+    "r_balloffoot",
+    "r_toe",
+    "r_heel",
+];
+
+/// `walk`: a biped, the paper's straight-ahead gait.
+pub static WALK: Spec = Spec {
+    name: "walk",
+    summary: "Walk straight ahead on level ground: support by global pivots about the heel, ball and toe in turn, swing by bends of hip, knee and ankle, pelvis rotation and list, arms swinging opposite to the legs.",
+    params: &[
+        Param { name: "steps", kind: ParamKind::Number { min: 1.0, max: 10000.0 }, default: ParamDefault::Number(8.0), help: "how many steps" },
+        Param { name: "distance", kind: ParamKind::Number { min: 0.0, max: 1.0e6 }, default: ParamDefault::Number(0.0), help: "how far to walk instead (figure units; 0: use steps)" },
+        Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: ParamDefault::Number(0.0), help: "step length (0: 0.76 × the leg length, or the longest below it that the ankles' ranges allow)" },
+        Param { name: "cadence", kind: ParamKind::Number { min: 0.0, max: 400.0 }, default: ParamDefault::Number(0.0), help: "steps per minute (0: from the stride, Boulic et al. 1990)" },
+        Param { name: "fps", kind: ParamKind::Number { min: 1.0, max: 1000.0 }, default: ParamDefault::Number(30.0), help: "frames per second" },
+        Param { name: "turn", kind: ParamKind::Number { min: -MAX_TURN, max: MAX_TURN }, default: ParamDefault::Number(0.0), help: "degrees to turn each step, + to the left (0: straight ahead)" },
+        Param { name: "to_x", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: ParamDefault::Number(0.0), help: "a target to walk to along an arc: how far to the left of the start (figure units; with to_z, sets steps, stride and turn)" },
+        Param { name: "to_z", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: ParamDefault::Number(0.0), help: "a target to walk to along an arc: how far ahead of the start (figure units; to_x 0 to_z 0: no target)" },
+        Param { name: "left", kind: ParamKind::Joints(6), default: ParamDefault::Joints(HUMAN_LEFT), help: "the left leg: hip knee ankle ball toe heel" },
+        Param { name: "right", kind: ParamKind::Joints(6), default: ParamDefault::Joints(HUMAN_RIGHT), help: "the right leg: hip knee ankle ball toe heel" },
+        Param { name: "pelvis", kind: ParamKind::Joints(1), default: ParamDefault::Joints(&["pelvis"]), help: "the pelvis (rotation and list)" },
+        Param { name: "arms", kind: ParamKind::Joints(4), default: ParamDefault::Joints(&["l_shoulder", "l_elbow", "r_shoulder", "r_elbow"]), help: "shoulder and elbow, left then right" },
+    ],
+    validate,
+    start,
+    frames: Some(frames_of),
+};
+
+const DRAGON_LEGS: &[&str] = &[
+    "l_fshoulder",
+    "l_felbow",
+    "l_fwrist",
+    "r_mshoulder",
+    "r_melbow",
+    "r_mwrist",
+    "l_hip",
+    "l_hknee",
+    "l_hankle",
+    "r_fshoulder",
+    "r_felbow",
+    "r_fwrist",
+    "l_mshoulder",
+    "l_melbow",
+    "l_mwrist",
+    "r_hip",
+    "r_hknee",
+    "r_hankle",
+];
+
+/// `tripod`: six legs in two tripods (the first three legs, then the other three).
+pub static TRIPOD: Spec = Spec {
+    name: "tripod",
+    summary: "Walk a six-legged figure with a tripod gait: the walk's framework with the legs grouped in two tripods that alternate.",
+    params: &[
+        Param { name: "steps", kind: ParamKind::Number { min: 1.0, max: 10000.0 }, default: ParamDefault::Number(8.0), help: "how many steps" },
+        Param { name: "distance", kind: ParamKind::Number { min: 0.0, max: 1.0e6 }, default: ParamDefault::Number(0.0), help: "how far to walk instead (figure units; 0: use steps)" },
+        Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: ParamDefault::Number(0.0), help: "step length (0: 0.76 × the leg length, or the longest below it that the ankles' ranges allow)" },
+        Param { name: "cadence", kind: ParamKind::Number { min: 0.0, max: 400.0 }, default: ParamDefault::Number(0.0), help: "steps per minute (0: from the stride)" },
+        Param { name: "fps", kind: ParamKind::Number { min: 1.0, max: 1000.0 }, default: ParamDefault::Number(30.0), help: "frames per second" },
+        Param { name: "legs", kind: ParamKind::Joints(18), default: ParamDefault::Joints(DRAGON_LEGS), help: "six legs, hip knee ankle each: the first tripod, then the second" },
+    ],
+    validate,
+    start,
+    frames: Some(frames_of),
+};
+
+/// The gait a checked call asks for.
+pub fn gait_of(call: &Call) -> Gait {
+    let n = |name: &str| call.arg(name).number();
+    // `tripod` does not turn (yet): with two supporting legs besides the primary, the
+    // abduction of a turn is not enough to keep them still (docs/walking.md).
+    let turning = |name: &str| call.arg_of(name).map_or(0.0, |a| a.number());
+    let (x, z) = (turning("to_x"), turning("to_z"));
+    let mut gait = Gait {
+        legs: Vec::new(),
+        pelvis: None,
+        arms: None,
+        steps: n("steps") as u32,
+        distance: n("distance"),
+        stride: n("stride"),
+        cadence: n("cadence"),
+        fps: n("fps"),
+        frames: (call.frames > 1).then_some(call.frames),
+        turn: turning("turn"),
+        target: (x != 0.0 || z != 0.0).then_some((x, z)),
+    };
+    if call.spec.name == "walk" {
+        for (group, side) in [(0, "left"), (1, "right")] {
+            let j = call.arg(side).joints();
+            gait.legs.push(Leg {
+                hip: j[0],
+                knee: j[1],
+                ankle: j[2],
+                ball: Some(j[3]),
+                toe: Some(j[4]),
+                heel: Some(j[5]),
+                group,
+            });
+        }
+        gait.pelvis = Some(call.arg("pelvis").joints()[0]);
+        let a = call.arg("arms").joints();
+        gait.arms = Some([(a[0], a[1]), (a[2], a[3])]);
+    } else {
+        let j = call.arg("legs").joints();
+        for (i, leg) in j.chunks(3).enumerate() {
+            gait.legs.push(Leg {
+                hip: leg[0],
+                knee: leg[1],
+                ankle: leg[2],
+                ball: None,
+                toe: None,
+                heel: None,
+                group: i / 3,
+            });
+        }
+    }
+    gait
+}
+
+fn validate(call: &Call, figure: &Figure) -> Result<(), String> {
+    let body = figure.root().ok_or("the figure is empty")?;
+    if figure.axes[body as usize].iter().next().map(|d| d.axis) != Some(Axis::X) {
+        return Err(format!(
+            "`{}` pivots `{}` about x, which must be its first declared axis",
+            call.spec.name,
+            figure.name(body)
+        ));
+    }
+    let gait = gait_of(call);
+    if (gait.turn != 0.0 || gait.target.is_some())
+        && figure.axes[body as usize].get(Axis::Y).is_none()
+    {
+        return Err(format!(
+            "`{}` turns `{}` about y to change its heading, which it does not declare",
+            call.spec.name,
+            figure.name(body)
+        ));
+    }
+    let below = |low: JointId, high: JointId| figure.subtree(high).contains(&low) && low != high;
+    for leg in &gait.legs {
+        let (h, k, a) = (leg.hip, leg.knee, leg.ankle);
+        if !below(a, k) || !below(k, h) {
+            return Err(format!(
+                "`{}` needs each ankle below its knee below its hip: `{}`, `{}`, `{}` are not a leg",
+                call.spec.name,
+                figure.name(h),
+                figure.name(k),
+                figure.name(a)
+            ));
+        }
+        for (j, axis) in [(h, Axis::X), (k, Axis::X), (a, Axis::X)] {
+            if figure.axes[j as usize].get(axis).is_none() {
+                return Err(format!("`{}` does not declare x", figure.name(j)));
+            }
+        }
+        for j in [leg.ball, leg.toe, leg.heel].into_iter().flatten() {
+            if !below(j, a) {
+                return Err(format!(
+                    "`{}` is not part of the foot below `{}`",
+                    figure.name(j),
+                    figure.name(a)
+                ));
+            }
+        }
+        if let Some(b) = leg.ball {
+            if figure.axes[b as usize].get(Axis::X).is_none() {
+                return Err(format!("`{}` does not declare x", figure.name(b)));
+            }
+        }
+    }
+    if figure
+        .positions
+        .iter()
+        .any(|p| !p.iter().all(|c| c.is_finite()))
+    {
+        return Err("the figure has no coordinates".into());
+    }
+    Plan::new(figure, gait).map(|_| ())
+}
+
+fn start(call: &Call, sim: &Processor) -> Box<dyn MotorRun> {
+    let gait = gait_of(call);
+    let over = (call.frames > 1).then_some(call.frames);
+    Box::new(Walk::new(sim, gait, over).expect("validated"))
+}
+
+/// The frames a call makes without `over`.
+pub fn frames_of(call: &Call, figure: &Figure) -> u32 {
+    Plan::new(figure, gait_of(call)).map_or(1, |p| p.frames())
+}
