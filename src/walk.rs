@@ -28,6 +28,8 @@ pub struct WalkCommand {
     pub player: Option<PathBuf>,
     pub trace: Option<PathBuf>,
     pub strict: bool,
+    /// The most frames, the initial pose included (E0409 before planning if more).
+    pub max_frames: u64,
     pub message_format: Format,
 }
 
@@ -73,7 +75,7 @@ pub fn run(command: &WalkCommand, err: &mut dyn Write) -> i32 {
         fps: command.fps,
         strict: command.strict,
         deny_warnings: false,
-        max_frames: 100_000,
+        max_frames: command.max_frames,
         message_format: command.message_format,
         progress: false,
     };

@@ -224,6 +224,10 @@ enum Command {
         /// A request shortened by a constraint is an error.
         #[arg(long)]
         strict: bool,
+        /// The most frames the walk may make (the initial pose included), checked before it
+        /// is planned.
+        #[arg(long, value_name = "N", default_value_t = 100_000)]
+        max_frames: u64,
     },
     /// Make a player for frames (from `skelsim run`): one self-contained HTML page that plays
     /// them in a browser, forward and back, in four views, with trace, orbit and hover.
@@ -618,6 +622,7 @@ fn main() {
             player,
             trace,
             strict,
+            max_frames,
         } => {
             let command = skel::walk::WalkCommand {
                 figure,
@@ -634,6 +639,7 @@ fn main() {
                 player,
                 trace,
                 strict,
+                max_frames,
                 message_format: message_format(
                     MessageFormat::Human,
                     colour(ColorChoice::Auto, std::io::stderr().is_terminal()),

@@ -105,6 +105,7 @@ pub fn check_script(
         figure,
         diagnostics: Vec::new(),
         suggester: None,
+        max_frames: options.max_frames,
     };
     let ops = checker.block(&tree.top, 0);
     let frames = frames_of(&ops).saturating_add(1);
@@ -140,6 +141,8 @@ struct Checker<'a> {
     figure: &'a Figure,
     diagnostics: Vec<Diagnostic>,
     suggester: Option<Suggester<'a>>,
+    /// The most frames the script may make, checked per motor program call before it plans.
+    max_frames: u64,
 }
 
 impl<'a> Checker<'a> {
@@ -467,6 +470,31 @@ impl<'a> Checker<'a> {
         ))
     }
 
+    /// Whether a call without `over` can make few enough frames: a call that would make
+    /// more than the limit is refused (E0409) before its program plans anything.
+    fn within_frame_limit(&mut self, call: &Call, stmt: &Stmt) -> bool {
+        let Some(fewest) = call.spec.fewest_frames else {
+            return true;
+        };
+        // The script's frames count the initial pose too.
+        let frames = fewest(call, self.figure).saturating_add(1);
+        if frames <= self.max_frames {
+            return true;
+        }
+        self.diagnostics.push(
+            Diagnostic::new(
+                Code::TooManyFrames,
+                format!(
+                    "`{}` would make at least {frames} frames, more than the limit of {}",
+                    call.spec.name, self.max_frames
+                ),
+                Label::new(stmt.span, "this call"),
+            )
+            .with_help("ask for fewer steps or a nearer target, or raise --max-frames"),
+        );
+        false
+    }
+
     fn call(&mut self, stmt: &Stmt) -> Option<Op> {
         let name = &self.text[stmt.head.range()];
         let Some(spec) = motor::find(name) else {
@@ -659,6 +687,9 @@ impl<'a> Checker<'a> {
             args,
             frames: frames?,
         };
+        if over_at.is_none() && !self.within_frame_limit(&call, stmt) {
+            return None;
+        }
         if let Err(problem) = (spec.validate)(&call, self.figure) {
             self.diagnostics.push(
                 Diagnostic::new(

@@ -46,6 +46,7 @@ pub static KNEEBEND: Spec = Spec {
     validate: validate_kneebend,
     start: start_kneebend,
     frames: None,
+    fewest_frames: None,
 };
 
 /// The axis of a knee bend: the sagittal one, about which the knees flex.

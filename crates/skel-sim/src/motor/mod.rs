@@ -126,6 +126,10 @@ pub struct Spec {
     pub start: fn(&Call, &Processor) -> Box<dyn MotorRun>,
     /// How many frames a call makes without `over` (None: one).
     pub frames: Option<fn(&Call, &Figure) -> u32>,
+    /// At least how many frames a call makes without `over`, found cheaply, without the
+    /// planning that `validate` and `frames` may do: the checker refuses a call over the
+    /// frame limit by this before it plans anything (a long walk would plan for minutes).
+    pub fewest_frames: Option<fn(&Call, &Figure) -> u64>,
 }
 
 /// Programs are equal when their names are: there is one spec per name.

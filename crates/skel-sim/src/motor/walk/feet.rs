@@ -12,27 +12,28 @@ impl Plan {
     /// it ends in a lift, whether it is the first).
     pub(super) fn stance(&self, leg: usize, t: f64) -> Result<Stance, Swing> {
         let swings = &self.swings[leg];
-        let mut stance = Stance {
-            strike: self.first_strike[leg],
-            at: 0.0,
-            lifts: true,
-            flat: true,
-            step: 0,
+        // A leg's swings follow one another (each lands before the next lifts): the last
+        // one lifted by `t` is in the air, or the leg stands where it landed.
+        let lifted = swings.partition_point(|s| s.lift <= t);
+        let Some(s) = lifted.checked_sub(1).map(|i| swings[i]) else {
+            return Ok(Stance {
+                strike: self.first_strike[leg],
+                at: 0.0,
+                lifts: !swings.is_empty(),
+                flat: true,
+                step: 0,
+            });
         };
-        for s in swings {
-            if t < s.lift {
-                return Ok(stance);
-            }
-            if t < s.land {
-                return Err(*s);
-            }
-            stance.strike = s.land;
-            stance.at = s.to;
-            stance.flat = s.closing;
-            stance.step = s.step;
+        if t < s.land {
+            return Err(s);
         }
-        stance.lifts = false;
-        Ok(stance)
+        Ok(Stance {
+            strike: s.land,
+            at: s.to,
+            lifts: lifted < swings.len(),
+            flat: s.closing,
+            step: s.step,
+        })
     }
 
     /// A foot's pose in stance, `psi` cycles after its heel strike.

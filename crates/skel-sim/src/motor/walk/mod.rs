@@ -42,7 +42,7 @@ pub use plan::Plan;
 
 use crate::motor::{Call, MotorRun, Param, ParamDefault, ParamKind, Spec};
 use crate::processor::Processor;
-use plan::MAX_TURN;
+use plan::{MAX_STEPS, MAX_TURN};
 use skel_model::{Axis, Figure, JointId};
 
 /// One leg's joints. `ball`, `toe` and `heel` are optional: a foot without them (the
@@ -106,7 +106,7 @@ pub static WALK: Spec = Spec {
     name: "walk",
     summary: "Walk straight ahead on level ground: support by global pivots about the heel, ball and toe in turn, swing by bends of hip, knee and ankle, pelvis rotation and list, arms swinging opposite to the legs.",
     params: &[
-        Param { name: "steps", kind: ParamKind::Number { min: 1.0, max: 10000.0 }, default: ParamDefault::Number(8.0), help: "how many steps" },
+        Param { name: "steps", kind: ParamKind::Number { min: 1.0, max: MAX_STEPS as f64 }, default: ParamDefault::Number(8.0), help: "how many steps" },
         Param { name: "distance", kind: ParamKind::Number { min: 0.0, max: 1.0e6 }, default: ParamDefault::Number(0.0), help: "how far to walk instead (figure units; 0: use steps)" },
         Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: ParamDefault::Number(0.0), help: "step length (0: 0.76 × the leg length, or the longest below it that the ankles' ranges allow)" },
         Param { name: "cadence", kind: ParamKind::Number { min: 0.0, max: 400.0 }, default: ParamDefault::Number(0.0), help: "steps per minute (0: from the stride, Boulic et al. 1990)" },
@@ -122,6 +122,7 @@ pub static WALK: Spec = Spec {
     validate,
     start,
     frames: Some(frames_of),
+    fewest_frames: Some(fewest_frames),
 };
 
 const DRAGON_LEGS: &[&str] = &[
@@ -150,7 +151,7 @@ pub static TRIPOD: Spec = Spec {
     name: "tripod",
     summary: "Walk a six-legged figure with a tripod gait: the walk's framework with the legs grouped in two tripods that alternate.",
     params: &[
-        Param { name: "steps", kind: ParamKind::Number { min: 1.0, max: 10000.0 }, default: ParamDefault::Number(8.0), help: "how many steps" },
+        Param { name: "steps", kind: ParamKind::Number { min: 1.0, max: MAX_STEPS as f64 }, default: ParamDefault::Number(8.0), help: "how many steps" },
         Param { name: "distance", kind: ParamKind::Number { min: 0.0, max: 1.0e6 }, default: ParamDefault::Number(0.0), help: "how far to walk instead (figure units; 0: use steps)" },
         Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: ParamDefault::Number(0.0), help: "step length (0: 0.76 × the leg length, or the longest below it that the ankles' ranges allow)" },
         Param { name: "cadence", kind: ParamKind::Number { min: 0.0, max: 400.0 }, default: ParamDefault::Number(0.0), help: "steps per minute (0: from the stride)" },
@@ -160,6 +161,7 @@ pub static TRIPOD: Spec = Spec {
     validate,
     start,
     frames: Some(frames_of),
+    fewest_frames: Some(fewest_frames),
 };
 
 /// The gait a checked call asks for.
@@ -285,4 +287,9 @@ fn start(call: &Call, sim: &Processor) -> Box<dyn MotorRun> {
 /// The frames a call makes without `over`.
 pub fn frames_of(call: &Call, figure: &Figure) -> u32 {
     Plan::new(figure, gait_of(call)).map_or(1, |p| p.frames())
+}
+
+/// At least how many frames a call makes without `over`, without planning it.
+fn fewest_frames(call: &Call, figure: &Figure) -> u64 {
+    plan::fewest_frames(figure, &gait_of(call))
 }

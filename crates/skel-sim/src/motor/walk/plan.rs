@@ -27,6 +27,91 @@ pub(super) const RANGE_MARGIN: f64 = 0.5;
 pub(super) const MAX_TURN: f64 = 10.0;
 /// How far off straight ahead a target may be (degrees): the arc to it turns twice this.
 pub(super) const MAX_TARGET_ANGLE: f64 = 60.0;
+/// The most steps a walk takes.
+pub(super) const MAX_STEPS: u32 = 10_000;
+/// The default step length, in leg lengths (shrunk if the legs' ranges need it).
+pub(super) const DEFAULT_STRIDE: f64 = 0.76;
+
+/// The highest hip's height above the ground at rest (the lowest joint), if it is above.
+fn leg_length(figure: &Figure, gait: &Gait) -> Option<f64> {
+    let ground = figure
+        .positions
+        .iter()
+        .map(|p| p[1])
+        .fold(f64::INFINITY, f64::min);
+    let highest = gait
+        .legs
+        .iter()
+        .map(|l| figure.positions[l.hip as usize][1] - ground)
+        .fold(f64::NEG_INFINITY, f64::max);
+    (highest > 0.0).then_some(highest)
+}
+
+/// A walk's timing from its stride (Boulic, Magnenat-Thalmann and Thalmann 1990).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Timing {
+    /// The relative velocity: speed over leg length, per second.
+    pub(super) rv: f64,
+    /// The gait cycle (two steps), seconds.
+    pub(super) cycle: f64,
+    /// The fraction of the cycle a foot supports.
+    pub(super) duty: f64,
+}
+
+impl Timing {
+    pub(super) fn of(gait: &Gait, stride: f64, leg_length: f64) -> Timing {
+        // The relative length of the cycle (two steps) RL = 1.346 √RV.
+        let rl = 2.0 * stride / leg_length;
+        let rv = (rl / 1.346).powi(2);
+        let cycle = if gait.cadence > 0.0 {
+            120.0 / gait.cadence
+        } else {
+            rl / rv
+        };
+        // Support duration Ds = 0.752 Dc − 0.143 s, at least half a cycle plus a little,
+        // so that a support always overlaps the next.
+        let duty = ((0.752 * cycle - 0.143) / cycle).clamp(0.55, 0.8);
+        Timing { rv, cycle, duty }
+    }
+
+    /// How long a walk of `steps` steps lasts: the last step lands after a swing and
+    /// `steps − 1` half cycles, and the walk comes to rest 0.95 cycles after it.
+    pub(super) fn duration(&self, steps: u32) -> f64 {
+        let swing = (1.0 - self.duty) * self.cycle;
+        swing + f64::from(steps.max(1) - 1) * self.cycle / 2.0 + 0.95 * self.cycle
+    }
+}
+
+/// At least how many frames a walk makes, without planning it: its timing at the stride it
+/// asks for, or at the default stride, which planning only ever shortens (a shorter stride
+/// has more steps to a distance or a target, and longer cycles). A target's fitting
+/// corrects the stride a little: it counts 10% fewer. 0 if the legs are no legs.
+pub fn fewest_frames(figure: &Figure, gait: &Gait) -> u64 {
+    let Some(leg_length) = leg_length(figure, gait) else {
+        return 0;
+    };
+    let stride = if gait.stride > 0.0 {
+        gait.stride
+    } else {
+        DEFAULT_STRIDE * leg_length
+    };
+    let (steps, margin) = match gait.target {
+        Some((x, z)) => {
+            let (chord, half) = (x.hypot(z), x.atan2(z));
+            let arc = if half.abs() < 1e-9 {
+                chord
+            } else {
+                chord * half / half.sin()
+            };
+            (arc / stride, 0.9)
+        }
+        None if gait.distance > 0.0 => (gait.distance / stride, 1.0),
+        None => (f64::from(gait.steps), 1.0),
+    };
+    let steps = steps.round().clamp(1.0, f64::from(u32::MAX)) as u32;
+    let duration = Timing::of(gait, stride, leg_length).duration(steps);
+    (margin * duration * gait.fps).ceil() as u64
+}
 
 /// One swing of one leg: it lifts at `lift`, lands at `land`, `to` further forward than
 /// where the leg stood at the start.
@@ -171,8 +256,15 @@ impl Plan {
     pub(super) fn range_fault(&self, figure: &Figure) -> Option<String> {
         let samples = (100.0 * self.duration / self.cycle).ceil().max(50.0) as u32;
         let mut knees: Vec<f64> = vec![0.0; self.gait.legs.len()];
+        // Every step of a long walk between its start and its end is planned alike (a
+        // straight one, or turned by the same rigid motion): sample the first four cycles
+        // and the last three, so that checking stays as cheap at 10 000 steps as at 10.
+        let steady = (4.0 * self.cycle, self.duration - 3.0 * self.cycle);
         for i in 0..=samples {
             let t = self.duration * f64::from(i) / f64::from(samples);
+            if t > steady.0 && t < steady.1 {
+                continue;
+            }
             let height = self.height(t);
             for (l, leg) in self.gait.legs.iter().enumerate() {
                 let plan = self.foot(l, t);
@@ -247,6 +339,11 @@ impl Plan {
             chord * half / half.sin()
         };
         let steps = (arc / straight.stride).round().max(1.0);
+        if steps > f64::from(MAX_STEPS) {
+            return Err(format!(
+                "the target is about {steps} steps away; a walk takes at most {MAX_STEPS}"
+            ));
+        }
         let (mut stride, mut turn) = (arc / steps, (2.0 * half).to_degrees() / steps);
         let mut plan = straight;
         for _ in 0..8 {
@@ -330,17 +427,11 @@ impl Plan {
                 ball0: leg.ball.map(pos),
             });
         }
-        let leg_length = geometry
-            .iter()
-            .map(|g| g.hip0.y - ground)
-            .fold(0.0, f64::max);
-        if leg_length <= 0.0 {
-            return Err("the hips are not above the ground".into());
-        }
+        let leg_length = leg_length(figure, &gait).ok_or("the hips are not above the ground")?;
         let stride = if gait.stride > 0.0 {
             gait.stride
         } else {
-            0.76 * leg_length
+            DEFAULT_STRIDE * leg_length
         };
         let turn = gait.turn;
         if turn.abs() > MAX_TURN {
@@ -349,17 +440,7 @@ impl Plan {
                 number(turn)
             ));
         }
-        // Boulic et al. 1990: relative length of the cycle (two steps) RL = 1.346 √RV.
-        let rl = 2.0 * stride / leg_length;
-        let rv = (rl / 1.346).powi(2);
-        let cycle = if gait.cadence > 0.0 {
-            120.0 / gait.cadence
-        } else {
-            rl / rv
-        };
-        // Support duration Ds = 0.752 Dc − 0.143 s (Boulic et al.), at least half a cycle
-        // plus a little, so that a support always overlaps the next.
-        let duty = ((0.752 * cycle - 0.143) / cycle).clamp(0.55, 0.8);
+        let Timing { rv, cycle, duty } = Timing::of(&gait, stride, leg_length);
         let steps = if gait.distance > 0.0 {
             (gait.distance / stride).round().max(1.0) as u32
         } else {
@@ -422,7 +503,7 @@ impl Plan {
             duty,
             stride,
             steps,
-            duration: last_step + 0.95 * cycle,
+            duration: Timing { rv, cycle, duty }.duration(steps),
             stand: reference.y,
             reference,
             base: reference.y,
@@ -548,9 +629,17 @@ impl Plan {
     /// The step whose foot carries the body at `t`: the last one landed (the closing step
     /// sets its foot down beside the last, which still carries).
     pub(super) fn carrying_step(&self, t: f64) -> usize {
-        (1..=self.steps as usize)
-            .take_while(|&j| self.switch(j) <= t + 1e-12)
-            .count()
+        // `switch` grows with the step: the steps switched to by `t` are a prefix.
+        let (mut lo, mut hi) = (0, self.steps as usize);
+        while lo < hi {
+            let mid = (lo + hi).div_ceil(2);
+            if self.switch(mid) <= t + 1e-12 {
+                lo = mid;
+            } else {
+                hi = mid - 1;
+            }
+        }
+        lo
     }
 
     /// The leg that carries the body for step `j`: the first of its group.
