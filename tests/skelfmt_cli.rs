@@ -462,3 +462,30 @@ fn the_bundled_figures_format_stably() {
     let output = skelfmt().arg("--check").arg(dir.path()).output().unwrap();
     assert_eq!(output.status.code(), Some(0), "{}", stdout(&output));
 }
+
+/// A file keeps its own line endings (issue 14 item 5): a CRLF file comes out CRLF on every
+/// line, its comments' inner lines included, and is canonical as it stands afterwards; a
+/// file with mixed endings gets its first line's everywhere. Standard input too.
+#[test]
+fn files_keep_their_own_line_endings() {
+    let dir = tempfile::tempdir().unwrap();
+    let crlf = dir.path().join("crlf.skel");
+    let with_comment = MESSY.replace("/* a hinge */", "/* a hinge,\n   one axis */");
+    write(&crlf, &with_comment.replace('\n', "\r\n"));
+    let mixed = dir.path().join("mixed.skel");
+    write(&mixed, &format!("/* CRLF first */\r\n{with_comment}"));
+    let formatted = MESSY_FORMATTED.replace("/* a hinge */", "/* a hinge,\n   one axis */");
+    let status = skelfmt().arg(dir.path()).output().unwrap().status;
+    assert_eq!(status.code(), Some(0));
+    assert_eq!(read(&crlf), formatted.replace('\n', "\r\n"));
+    let expected = format!("/* CRLF first */\n{formatted}").replace('\n', "\r\n");
+    assert_eq!(read(&mixed), expected);
+    let check = skelfmt().arg("--check").arg(dir.path()).output().unwrap();
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+    let piped = skelfmt()
+        .arg("-")
+        .write_stdin(MESSY.replace('\n', "\r\n"))
+        .output()
+        .unwrap();
+    assert_eq!(stdout(&piped), MESSY_FORMATTED.replace('\n', "\r\n"));
+}

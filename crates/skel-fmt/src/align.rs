@@ -67,7 +67,7 @@ pub(crate) fn pads(text: &str, rows: &Rows, index: &CommentIndex) -> Pads {
         let joined = prev_end.is_some_and(|e| {
             e <= row.start
                 && !index.own_line_inside(e, row.start)
-                && text[e..row.start].bytes().filter(|&b| b == b'\n').count() < 2
+                && !blank_line_in_gap(&text[e..row.start])
         });
         if !joined {
             flush(rows, &run, &mut out, &mut widths);
@@ -78,6 +78,29 @@ pub(crate) fn pads(text: &str, rows: &Rows, index: &CommentIndex) -> Pads {
     }
     flush(rows, &run, &mut out, &mut widths);
     out
+}
+
+/// Whether the gap between two entries (white space and comments that are not on lines of
+/// their own) holds a blank line. Line breaks inside a comment do not count: a comment
+/// spanning lines after an entry (`a: x 0 1; /*` ⏎ `...*/ b: x 0 1;`) is followed by a line
+/// break of its own once formatted, and counting the comment's too would split the run on
+/// the second pass that the first pass aligned (issue 13 item 15). With no comment on a
+/// line of its own in the gap, two line breaks outside comments are a blank line.
+fn blank_line_in_gap(gap: &str) -> bool {
+    let mut breaks = 0;
+    let mut rest = gap;
+    while let Some(at) = rest.find(['\n', '/']) {
+        if rest[at..].starts_with("/*") {
+            // Comments do not nest: the first `*/` ends one (an unclosed one is not formatted).
+            rest = rest[at + 2..]
+                .split_once("*/")
+                .map_or("", |(_, after)| after);
+            continue;
+        }
+        breaks += usize::from(rest.as_bytes()[at] == b'\n');
+        rest = &rest[at + 1..];
+    }
+    breaks >= 2
 }
 
 fn flush(rows: &Rows, run: &[usize], out: &mut Pads, widths: &mut Vec<usize>) {

@@ -8,6 +8,8 @@
 //! - **Never damages a file**: a file with syntax errors is refused (its diagnostics are
 //!   returned), and every output is verified — the same tokens, the same comments — before
 //!   it is returned; a failed verification is an error, never a changed file.
+//! - **The file's own line endings**, throughout: those of its first line break (see
+//!   [`LineEnding`]), comments and `skelfmt: off` regions included.
 //! - Never panics, never recurses on the file's depth.
 //!
 //! ```
@@ -19,11 +21,13 @@
 mod align;
 pub mod config;
 mod coords;
+mod line_endings;
 mod numbers;
 mod options;
 pub mod printer;
 mod skeleton;
 
+pub use line_endings::LineEnding;
 pub use numbers::canonical as canonical_number;
 pub use options::{FormatOptions, MAX_INDENT_LEVELS};
 
@@ -309,9 +313,9 @@ fn same_comments(
     b: &[Comment],
 ) -> Result<(), FormatError> {
     let same = a.len() == b.len()
-        && a.iter()
-            .zip(b)
-            .all(|(x, y)| a_text[x.span.range()] == b_text[y.span.range()]);
+        && a.iter().zip(b).all(|(x, y)| {
+            line_endings::same_but_line_endings(&a_text[x.span.range()], &b_text[y.span.range()])
+        });
     if same {
         Ok(())
     } else {

@@ -12,6 +12,7 @@
 //! meaning; the classification only decides the layout, and it is stable under formatting,
 //! which is what makes the formatter idempotent.
 
+use crate::line_endings::LineEnding;
 use crate::options::FormatOptions;
 use skel_syntax::token::Comment;
 
@@ -146,6 +147,8 @@ impl CommentIndex {
 pub(crate) struct Printer<'a> {
     text: &'a str,
     options: &'a FormatOptions,
+    /// The file's own line ending, for every line break written (`line_endings`).
+    eol: LineEnding,
     pub out: String,
     /// Characters on the current output line.
     pub col: usize,
@@ -172,6 +175,7 @@ impl<'a> Printer<'a> {
         Printer {
             text,
             options,
+            eol: LineEnding::of(text),
             out: String::with_capacity(text.len() + text.len() / 8),
             col: 0,
             line_level: 0,
@@ -193,8 +197,10 @@ impl<'a> Printer<'a> {
                 >= 2
     }
 
+    /// Writes copied source text (a comment, a region left alone), its line breaks in the
+    /// file's style.
     fn write(&mut self, s: &str) {
-        self.out.push_str(s);
+        self.eol.push(&mut self.out, s);
         match s.rfind('\n') {
             Some(i) => self.col = s[i + 1..].chars().count(),
             None => self.col += s.chars().count(),
@@ -233,9 +239,9 @@ impl<'a> Printer<'a> {
         while self.out.ends_with(' ') {
             self.out.pop();
         }
-        self.out.push('\n');
+        self.out.push_str(self.eol.as_str());
         if blank {
-            self.out.push('\n');
+            self.out.push_str(self.eol.as_str());
         }
         let cols = self.options.indent_cols(level);
         self.spaces(cols);
@@ -288,7 +294,7 @@ impl<'a> Printer<'a> {
                     return true;
                 }
             } else if !self.out.is_empty() {
-                self.write(" ");
+                self.space();
             }
             self.write(&self.text[c.start..c.end]);
             self.last_src_end = c.end;
@@ -401,11 +407,11 @@ impl<'a> Printer<'a> {
     pub fn finish(mut self) -> String {
         let len = self.text.len();
         self.comments_before(len + 1, 0, true, Some(len));
-        while self.out.ends_with([' ', '\n']) {
+        while self.out.ends_with([' ', '\n', '\r']) {
             self.out.pop();
         }
         if !self.out.is_empty() {
-            self.out.push('\n');
+            self.out.push_str(self.eol.as_str());
         }
         self.out
     }

@@ -15,7 +15,10 @@
 //! and read them: each layout must follow the rules of `docs/formatting.md`.
 
 mod common;
-use common::{comments, coords_meaning, skeleton_meaning};
+use common::{
+    all_line_breaks_are, comments, comments_in_style, coords_meaning, line_break_of,
+    skeleton_meaning,
+};
 use skel_fmt::{FileKind, FormatError, FormatOptions};
 use std::path::{Path, PathBuf};
 
@@ -222,17 +225,38 @@ fn formatting_keeps_the_meaning() {
     }
 }
 
+/// Every comment is kept, in order, its text unchanged but for its line breaks, which take
+/// the file's style (only in the files with mixed endings does that change anything).
 #[test]
 fn every_comment_is_kept_in_order() {
     for case in &corpus() {
         let out = format(case, &FormatOptions::default());
         assert_eq!(
             comments(&out, case.kind),
-            comments(&case.text, case.kind),
+            comments_in_style(&case.text, case.kind),
             "{}",
             case.name
         );
+        if !case.name.starts_with("mixed_endings") {
+            assert_eq!(comments(&out, case.kind), comments(&case.text, case.kind));
+        }
     }
+}
+
+/// Every line break of the output is in the file's own style, that of its first line break
+/// (issue 14 item 5): CRLF stays CRLF everywhere, comments and regions left alone included,
+/// and a file with mixed endings gets its first line's.
+#[test]
+fn line_endings_are_the_files_own_throughout() {
+    let mut mixed = 0;
+    for case in &corpus() {
+        let out = format(case, &FormatOptions::default());
+        let eol = line_break_of(&case.text);
+        assert!(all_line_breaks_are(&out, eol), "{}: {out:?}", case.name);
+        assert_eq!(skel_fmt::LineEnding::of(&case.text).as_str(), eol);
+        mixed += usize::from(case.name.starts_with("mixed_endings"));
+    }
+    assert_eq!(mixed, 3, "the mixed-endings fixtures");
 }
 
 #[test]
@@ -254,19 +278,30 @@ fn paper_figures_with_syntax_errors_are_refused() {
     assert_eq!(refused, 1);
 }
 
-/// CRLF input formats as its LF twin does, but for the carriage returns inside comments and
-/// regions left alone, which are kept as written.
+/// CRLF input formats exactly as its LF twin does, with CRLF for every line break
+/// (comments and regions left alone included), and LF input that was CRLF comes back LF.
 #[test]
 fn crlf_input_formats_like_lf() {
     for case in corpus() {
-        if case.name.contains("crlf") {
+        if case.name.contains("crlf") || case.name.starts_with("mixed_endings") {
             continue;
         }
         let crlf = case.text.replace('\n', "\r\n");
         let a = skel_fmt::format(&case.text, case.kind, &FormatOptions::default()).unwrap();
         let b = skel_fmt::format(&crlf, case.kind, &FormatOptions::default())
             .unwrap_or_else(|e| panic!("{} as CRLF: {e:?}", case.name));
-        assert_eq!(b.replace('\r', ""), a, "{} as CRLF", case.name);
+        assert_eq!(
+            visible(&b),
+            visible(&a.replace('\n', "\r\n")),
+            "{} as CRLF",
+            case.name
+        );
+        let back = skel_fmt::format(
+            &b.replace("\r\n", "\n"),
+            case.kind,
+            &FormatOptions::default(),
+        );
+        assert_eq!(back.as_ref(), Ok(&a), "{} back to LF", case.name);
         assert_eq!(
             skel_fmt::format(&b, case.kind, &FormatOptions::default()).unwrap(),
             b,

@@ -3,12 +3,14 @@
 //! Skeletons and coordinate files come from `skel-gen` (realistic figures of a few dozen
 //! joints), then are re-spaced at random: every gap between two tokens or comments becomes
 //! one of many separators — nothing, a space, tabs, line breaks, blank lines, CRLF, inline,
-//! trailing, own-line and multi-line comments, `skelfmt: off`/`on` directives — and numbers
-//! are respelt (`+5`, `05`, `5.`) without changing their values. For each such file:
+//! trailing, own-line and multi-line comments (those after a token on its line too, and
+//! CRLF ones), `skelfmt: off`/`on` directives — and numbers are respelt (`+5`, `05`, `5.`)
+//! without changing their values. For each such file:
 //! - the formatter never panics and accepts it;
 //! - it is idempotent: `fmt(fmt(x)) == fmt(x)`;
 //! - it keeps the meaning: the checked model of `fmt(x)` equals that of `x`;
-//! - it keeps every comment's text, in order.
+//! - it keeps every comment's text, in order (its line breaks in the file's style);
+//! - every line break of the output is in the file's style (that of its first line break).
 //!
 //! `syntax_errors`, which skips the checker when nothing in the tree can draw an E00 error
 //! from it, agrees with the full check on all of these.
@@ -18,13 +20,20 @@
 //! cut out), formatting returns an error or a result that is idempotent (and, for the
 //! damaged files, keeps the comments and the meaning, diagnostics included).
 //!
-//! Case counts are modest (256) so the whole file runs in seconds.
+//! Case counts are modest (256) so the whole file runs in seconds, from a fixed seed
+//! (`skel_testkit::property_config`): the suite runs the same cases every time, and
+//! `scripts/soak.sh` explores further. Beside the random cases, [`every_gap_before_every_piece`]
+//! puts every kind of gap before every kind of piece, so that no class of separator is left
+//! to chance.
 
 use proptest::prelude::*;
 use skel_diagnostics::FileId;
 
 mod common;
-use common::{comments, coords_meaning, skeleton_meaning};
+use common::{
+    all_line_breaks_are, comments, comments_in_style, coords_meaning, line_break_of,
+    skeleton_meaning,
+};
 use skel_fmt::{FileKind, FormatOptions};
 use skel_syntax::lexer::Lexer;
 use skel_syntax::token::Tok;
@@ -99,6 +108,13 @@ enum Gap {
     Trailing,
     OwnLine,
     Multiline,
+    /// A comment spanning lines after a token on the same line, the next piece on its last
+    /// line (issue 13 item 15: `a: x 0 1; /*` ⏎ `... */ b: x 0 1;`).
+    TrailingMultiline,
+    /// The same, ending its line.
+    TrailingMultilineEnd,
+    /// A multi-line comment with CRLF inside, and a CRLF after it.
+    CrlfMultiline,
     Unicode,
     Tight,
     Off,
@@ -118,6 +134,9 @@ fn gap() -> impl Strategy<Value = Gap> {
         2 => Just(Gap::Trailing),
         2 => Just(Gap::OwnLine),
         1 => Just(Gap::Multiline),
+        1 => Just(Gap::TrailingMultiline),
+        1 => Just(Gap::TrailingMultilineEnd),
+        1 => Just(Gap::CrlfMultiline),
         1 => Just(Gap::Unicode),
         1 => Just(Gap::Tight),
         1 => Just(Gap::Off),
@@ -189,6 +208,9 @@ fn decorate(text: &str, gaps: &[Gap], spellings: &[Respell]) -> String {
                 Gap::Trailing => out.push_str(&format!(" /* t{n} */\n")),
                 Gap::OwnLine => out.push_str(&format!("\n  /* own {n} */\n")),
                 Gap::Multiline => out.push_str(&format!("\n/* multi {n}\n     line */ ")),
+                Gap::TrailingMultiline => out.push_str(&format!(" /* tm {n}\n line */ ")),
+                Gap::TrailingMultilineEnd => out.push_str(&format!(" /* te {n}\n  line */\n")),
+                Gap::CrlfMultiline => out.push_str(&format!(" /* crlf {n}\r\n  line */\r\n")),
                 Gap::Unicode => out.push_str(&format!(" /* ü→ひ {n} */ ")),
                 Gap::Tight => out.push_str(&format!("/*x{n}*/")),
                 Gap::Off => out.push_str("\n/* skelfmt: off */\n"),
@@ -272,13 +294,17 @@ fn check(kind: FileKind, skeleton: &str, text: &str, options: &FormatOptions) {
     }
     assert_eq!(
         comments(&once, kind),
-        comments(text, kind),
+        comments_in_style(text, kind),
         "a comment was lost, changed or moved\n--- input ---\n{text}\n--- output ---\n{once}"
+    );
+    assert!(
+        all_line_breaks_are(&once, line_break_of(text)),
+        "mixed line endings\n--- input ---\n{text:?}\n--- output ---\n{once:?}"
     );
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(skel_testkit::property_config(256))]
 
     #[test]
     fn skeletons_format_idempotently_keeping_meaning_and_comments(
@@ -304,7 +330,7 @@ proptest! {
         if let Ok(once) = skel_fmt::format(&text, kind, &options) {
             let twice = skel_fmt::format(&once, kind, &options);
             prop_assert_eq!(twice.as_ref(), Ok(&once), "input: {:?}", text);
-            prop_assert_eq!(comments(&once, kind), comments(&text, kind));
+            prop_assert_eq!(comments(&once, kind), comments_in_style(&text, kind));
         }
     }
 
@@ -318,7 +344,7 @@ proptest! {
             prop_assert_eq!(twice.as_ref(), Ok(&once), "input: {:?}", text);
             prop_assert_eq!(
                 comments(&once, FileKind::Skeleton),
-                comments(&text, FileKind::Skeleton)
+                comments_in_style(&text, FileKind::Skeleton)
             );
             prop_assert_eq!(skeleton_meaning(&once), skeleton_meaning(&text));
         }
@@ -459,4 +485,77 @@ fn decorating_keeps_files_valid() {
         );
         assert!(comments(&skel, FileKind::Skeleton).len() > 10);
     }
+}
+
+/// One gap of each kind.
+fn every_gap() -> Vec<Gap> {
+    vec![
+        Gap::Space,
+        Gap::Glue,
+        Gap::Spaces(3),
+        Gap::Tab,
+        Gap::Newline(0),
+        Gap::Newline(3),
+        Gap::Blank(2),
+        Gap::Crlf,
+        Gap::Inline,
+        Gap::Trailing,
+        Gap::OwnLine,
+        Gap::Multiline,
+        Gap::TrailingMultiline,
+        Gap::TrailingMultilineEnd,
+        Gap::CrlfMultiline,
+        Gap::Unicode,
+        Gap::Tight,
+        Gap::Off,
+        Gap::On,
+    ]
+}
+
+/// Every kind of gap, alone among plain ones (spaces, or line breaks), at every offset of a
+/// 7-gap cycle: 7 is prime to the lengths of declarations (3 + 3k pieces) and coordinate
+/// lines, so over a file each kind stands before every kind of piece, and between two
+/// entries of an aligned run as well as inside one. Run on a few generated figures, as
+/// skeletons and as coordinate files: the classes the random cases could miss, every run.
+/// (With the fault of issue 13 item 15 back, this fails, as do the random properties.)
+#[test]
+fn every_gap_before_every_piece() {
+    const CYCLE: usize = 7;
+    let options = FormatOptions::default();
+    for seed in 0..3 {
+        let g = skel_gen::skeleton(12, seed);
+        for gap in every_gap() {
+            for plain in [Gap::Space, Gap::Newline(0)] {
+                for at in 0..CYCLE {
+                    let mut gaps = vec![plain.clone(); CYCLE];
+                    gaps[at] = gap.clone();
+                    let skel = decorate(&g.skel, &gaps, &[Respell::Keep]);
+                    check(FileKind::Skeleton, "", &skel, &options);
+                    let coords = decorate(&g.coords, &gaps, &[Respell::Keep]);
+                    check(FileKind::Coords, &g.skel, &coords, &options);
+                }
+            }
+        }
+    }
+}
+
+/// Issue 13 item 15, as found by `damaged_skeletons_are_refused_or_formatted_idempotently`:
+/// a comment spanning lines after a declaration, the next declaration on its last line.
+/// The first pass aligned the run; the second split it at the comment.
+#[test]
+fn a_multi_line_comment_after_a_declaration_keeps_the_run() {
+    let text = "body: x -180 180 y -180 180 z -180 180 ; jaw1 : y -27 126.8 z -99.5 10 x -82 25 ; \
+                thumb13 : x -157 156 ; /*\n ring14 and what hangs from it. */ ring14 : y -27 53.2 ; \
+                l_knee17 : x -172 86 y -9 142 ;\nbegin body (jaw1 thumb13 ring14 l_knee17) end\n";
+    check(FileKind::Skeleton, "", text, &FormatOptions::default());
+    let once = skel_fmt::format_skeleton(text, &FormatOptions::default()).unwrap();
+    assert_eq!(
+        once,
+        "body:     x -180   180 y  -180 180 z -180 180;\n\
+         jaw1:     y  -27 126.8 z -99.5  10 x  -82  25;\n\
+         thumb13:  x -157   156; /*\n ring14 and what hangs from it. */\n\
+         ring14:   y  -27  53.2;\n\
+         l_knee17: x -172    86 y    -9 142;\n\
+         begin body\n  (jaw1 thumb13 ring14 l_knee17)\nend\n"
+    );
 }

@@ -1,5 +1,5 @@
 //! What the formatter must keep, shared by the corpus and property tests: a file's meaning
-//! (its checked model) and its comments.
+//! (its checked model), its comments and its line endings.
 
 #![allow(dead_code)] // each test binary uses its own subset
 
@@ -82,4 +82,42 @@ pub fn comments(text: &str, kind: FileKind) -> Vec<String> {
         .iter()
         .map(|c| text[c.span.range()].to_string())
         .collect()
+}
+
+/// The line break `text` is written with: that of its first line break, `"\n"` if it has
+/// none (written here again, apart from the formatter's `LineEnding`).
+pub fn line_break_of(text: &str) -> &'static str {
+    let first = text.bytes().position(|b| b == b'\n');
+    match first {
+        Some(at) if text[..at].ends_with('\r') => "\r\n",
+        _ => "\n",
+    }
+}
+
+/// Every comment's text, in order, with each of its line breaks (a `\n` and the carriage
+/// returns right before it) in the file's style: what the output's comments must be. For a
+/// file written in one style this is [`comments`] itself.
+pub fn comments_in_style(text: &str, kind: FileKind) -> Vec<String> {
+    let eol = line_break_of(text);
+    comments(text, kind)
+        .into_iter()
+        .map(|c| {
+            let mut lines: Vec<&str> = c.split('\n').collect();
+            let last = lines.len() - 1;
+            for line in &mut lines[..last] {
+                *line = line.trim_end_matches('\r');
+            }
+            lines.join(eol)
+        })
+        .collect()
+}
+
+/// Whether every line break of `out` is `eol` (a carriage return elsewhere is text).
+pub fn all_line_breaks_are(out: &str, eol: &str) -> bool {
+    let lf_only = out.matches('\n').count();
+    let crlf = out.matches("\r\n").count();
+    match eol {
+        "\r\n" => lf_only == crlf,
+        _ => crlf == 0,
+    }
 }
