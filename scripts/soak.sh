@@ -15,20 +15,21 @@ seconds="${1:-600}"
 cases="${SOAK_CASES:-4096}"
 case "$seconds" in '' | *[!0-9]*) echo "usage: scripts/soak.sh [SECONDS]" >&2; exit 2 ;; esac
 
-# Every test target holding a `proptest!` block, as `package test`; tests/suite_rules.rs
-# fails when one is missing here.
+# Every test target holding property tests (a `proptest!` block or a proptest TestRunner),
+# as `package --test NAME` or `package --lib`; tests/suite_rules.rs fails when one is missing.
 targets=(
-  "skel-fmt properties"
-  "skel-import robustness"
-  "skel-model orientation"
-  "skel-model robustness"
-  "skel-sim fk"
-  "skel-sim robustness"
-  "skel-syntax robustness"
+  "skel-fmt --test properties"
+  "skel-import --test robustness"
+  "skel-model --test orientation"
+  "skel-model --test robustness"
+  "skel-sim --test fk"
+  "skel-sim --test robustness"
+  "skel-syntax --test robustness"
+  "skel-syntax --lib"
 )
 
-run() { # package test
-  cargo test --quiet --package "$1" --test "$2" "${@:3}"
+run() { # package target... [cargo test arguments]
+  cargo test --quiet --package "$@"
 }
 
 printf '== building the property tests\n'

@@ -71,37 +71,42 @@ fn the_motion_capture_samples_are_in_the_repository_with_their_terms() {
     assert!(skel_testkit::mocap_text("11_01.amc").contains("\r\n"));
 }
 
-/// The Rust test files of the workspace that hold property tests, as `package test`
-/// (`tests/x.rs` of the root package is `skel x`).
-fn property_test_targets() -> Vec<(String, String)> {
+/// The test targets of the workspace that hold property tests (a `proptest!` block or a
+/// proptest `TestRunner`), as scripts/soak.sh names them: `package --test NAME` for
+/// `crates/package/tests/NAME.rs` (`skel --test NAME` for the root's `tests/NAME.rs`),
+/// `package --lib` for a unit test in `crates/package/src/`. Each block or runner must take
+/// `skel_testkit::property_config`.
+fn property_test_targets() -> Vec<String> {
+    let markers = [["proptest", "!"].concat(), ["TestRunner", "::new("].concat()];
+    let config = ["skel_testkit::", "property_config("].concat();
     let mut found = Vec::new();
-    let marker = ["proptest", "!"].concat();
     for path in files_under(root()) {
-        let under_tests = path.parent().is_some_and(|p| p.ends_with("tests"));
-        let this_file = path.ends_with(file!());
-        if !under_tests || this_file || path.extension().is_none_or(|e| e != "rs") {
+        let rel = relative(&path);
+        if path.extension().is_none_or(|e| e != "rs") || path.ends_with(file!()) {
             continue;
         }
         let text = std::fs::read_to_string(&path).unwrap();
-        if !text.contains(&marker) {
+        let blocks: usize = markers.iter().map(|m| text.matches(m.as_str()).count()).sum();
+        if blocks == 0 {
             continue;
         }
-        let blocks = text.matches(&marker).count();
-        let configured = text.matches("skel_testkit::property_config(").count();
         assert_eq!(
-            configured,
+            text.matches(config.as_str()).count(),
             blocks,
-            "{}: every proptest! block takes #![proptest_config(skel_testkit::property_config(N))]",
-            relative(&path)
+            "{rel}: every property test takes its configuration from {config}N)"
         );
-        let test = path.file_stem().unwrap().to_str().unwrap().to_string();
-        let crate_dir = path.parent().unwrap().parent().unwrap();
-        let package = if crate_dir == root() {
-            "skel".to_string()
-        } else {
-            crate_dir.file_name().unwrap().to_str().unwrap().to_string()
+        let parts: Vec<&str> = rel.split('/').collect();
+        let target = match parts.as_slice() {
+            ["tests", name] => format!("skel --test {}", name.trim_end_matches(".rs")),
+            ["crates", package, "tests", name] => {
+                format!("{package} --test {}", name.trim_end_matches(".rs"))
+            }
+            ["crates", package, "src", ..] => format!("{package} --lib"),
+            _ => panic!("{rel}: property tests outside a test target soak.sh knows how to run"),
         };
-        found.push((package, test));
+        if !found.contains(&target) {
+            found.push(target);
+        }
     }
     found
 }
@@ -110,16 +115,21 @@ fn property_test_targets() -> Vec<(String, String)> {
 fn every_property_test_has_a_fixed_seed_and_is_soaked() {
     let soak = std::fs::read_to_string(root().join("scripts/soak.sh")).unwrap();
     let targets = property_test_targets();
-    assert!(targets.len() >= 7, "{targets:?}");
-    for (package, test) in &targets {
+    assert!(targets.len() >= 8, "{targets:?}");
+    for target in &targets {
         assert!(
-            soak.contains(&format!("\"{package} {test}\"")),
-            "scripts/soak.sh does not run {package}'s property tests in tests/{test}.rs"
+            soak.contains(&format!("\"{target}\"")),
+            "scripts/soak.sh does not run the property tests of `{target}`"
         );
     }
     let test_sh = std::fs::read_to_string(root().join("scripts/test.sh")).unwrap();
+    let runs = |script: &str| {
+        test_sh
+            .lines()
+            .any(|l| !l.trim_start().starts_with('#') && l.contains(script))
+    };
     assert!(
-        !test_sh.contains("soak.sh") && !test_sh.contains("fuzz.sh"),
+        !runs("soak.sh") && !runs("fuzz.sh") && !runs("cargo fuzz") && !runs("+nightly"),
         "the soak and the fuzzing are not part of the test command"
     );
 }
