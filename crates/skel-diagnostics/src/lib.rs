@@ -14,8 +14,10 @@ use std::ops::Range;
 
 mod codes;
 mod decimal;
+mod sink;
 pub use codes::Code;
 pub use decimal::{decimal, number};
+pub use sink::{Diagnostics, PER_CODE};
 
 /// Identifies a source file among those a front end has loaded. Front ends own the mapping
 /// from ids to paths and texts; lower layers just carry the id they were given.

@@ -1,25 +1,20 @@
-//! Collecting diagnostics with a bound: a file with the same mistake on every line (an
-//! unknown bone in each of 10 000 frames) gets the first [`PER_CODE`] of each code and a
-//! note on the last one saying how many more there were.
+//! Collecting an imported file's diagnostics, through the shared sink
+//! ([`skel_diagnostics::Diagnostics`]): a file with the same mistake on every line (an
+//! unknown bone in each of 10 000 frames) gets the first [`skel_diagnostics::PER_CODE`] of
+//! each code and one summary of the rest.
 
-use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
-use std::collections::HashMap;
-
-/// How many diagnostics of one code are kept.
-pub(crate) const PER_CODE: usize = 50;
+use skel_diagnostics::{Code, Diagnostic, Diagnostics, FileId, Label, Span};
 
 pub(crate) struct Diags {
     pub file: FileId,
-    list: Vec<Diagnostic>,
-    counts: HashMap<Code, usize>,
+    sink: Diagnostics,
 }
 
 impl Diags {
     pub fn new(file: FileId) -> Diags {
         Diags {
             file,
-            list: Vec::new(),
-            counts: HashMap::new(),
+            sink: Diagnostics::new(),
         }
     }
 
@@ -28,11 +23,7 @@ impl Diags {
     }
 
     pub fn push(&mut self, d: Diagnostic) {
-        let n = self.counts.entry(d.code).or_default();
-        *n += 1;
-        if *n <= PER_CODE {
-            self.list.push(d);
-        }
+        self.sink.push(d);
     }
 
     /// A diagnostic at a byte range of this file.
@@ -45,22 +36,13 @@ impl Diags {
         help: impl Into<String>,
     ) {
         let span = self.span(range);
-        self.push(Diagnostic::new(code, message, Label::new(span, label)).with_help(help));
+        self.sink.push_with(code, span, || {
+            Diagnostic::new(code, message, Label::new(span, label)).with_help(help)
+        });
     }
 
-    /// The diagnostics kept, with a note on the last of each code that was cut short.
-    pub fn finish(mut self) -> Vec<Diagnostic> {
-        for (&code, &n) in &self.counts {
-            if n > PER_CODE {
-                if let Some(last) = self.list.iter_mut().rev().find(|d| d.code == code) {
-                    last.notes.push(format!(
-                        "{} more {} diagnostics in this file are not shown",
-                        n - PER_CODE,
-                        code.as_str()
-                    ));
-                }
-            }
-        }
-        self.list
+    /// The diagnostics kept, then a summary of each code that was cut short.
+    pub fn finish(self) -> Vec<Diagnostic> {
+        self.sink.finish()
     }
 }

@@ -8,7 +8,7 @@ use crate::figure::*;
 use crate::names;
 use crate::names::{Found, SymbolTable};
 use crate::suggest::Suggester;
-use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
+use skel_diagnostics::{Code, Diagnostic, Diagnostics, FileId, Label, Span};
 use skel_syntax::token::{BadKind, WordKind};
 use skel_syntax::tree::*;
 
@@ -54,9 +54,9 @@ pub(crate) fn build_figure_with(
     diagnostics: &mut Vec<Diagnostic>,
     scratch: &mut Scratch,
 ) -> Figure {
-    // Room for every joint the description can place (at most one per node), so that the
-    // figure's arrays never grow by copying; capacity never used is never touched.
-    let joints = tree.nodes.len();
+    // Room for every joint the description can place, so that the figure's arrays never
+    // grow by copying.
+    let joints = placeable(tree);
     let decls = tree.decls.len();
     let mut decl_axes = std::mem::take(&mut scratch.decl_axes);
     decl_axes.clear();
@@ -69,11 +69,14 @@ pub(crate) fn build_figure_with(
     in_order.clear();
     in_order.reserve(decls);
     let names = std::mem::take(&mut scratch.names);
+    // Capped per code (skel_diagnostics::PER_CODE): garbage with a mistake on every token
+    // costs a count per token, not a diagnostic.
+    let mut sink = Diagnostics::new();
     let mut checker = Checker {
         text,
         tree,
         file: tree.file,
-        diagnostics,
+        diagnostics: &mut sink,
         symbols: SymbolTable::with_capacity(decls),
         joint_of: Vec::with_capacity(decls + joints / 4),
         decl_axes,
@@ -95,14 +98,32 @@ pub(crate) fn build_figure_with(
     scratch.joint_symbol = checker.joint_symbol;
     scratch.deferred = checker.deferred;
     scratch.names = checker.names;
+    diagnostics.extend(sink.finish());
     figure
+}
+
+/// How many joints a tree can place at most: its names and compounds, less the names at the
+/// top level, outside every compound (reported, never placed). Garbage of a stray token on
+/// every byte thus reserves nothing for joints it will never have.
+fn placeable(tree: &SkelTree) -> usize {
+    let names = tree
+        .nodes
+        .iter()
+        .filter(|n| matches!(n.kind, NodeKind::Joint | NodeKind::Compound { .. }))
+        .count();
+    let outside = tree
+        .top
+        .iter()
+        .filter(|item| matches!(item, TopItem::Node(n) if tree.node(*n).kind == NodeKind::Joint))
+        .count();
+    names - outside
 }
 
 struct Checker<'a, 'd> {
     text: &'a str,
     tree: &'a SkelTree,
     file: FileId,
-    diagnostics: &'d mut Vec<Diagnostic>,
+    diagnostics: &'d mut Diagnostics,
     /// One symbol per distinct name, hashed with [`names::hash`]: a symbol below
     /// `tree.decls.len()` is the first declaration of its name (its index in `tree.decls`),
     /// the others are names placed but not declared, numbered in the order first placed. At
@@ -151,6 +172,13 @@ impl<'a> Checker<'a, '_> {
 
     fn push(&mut self, diagnostic: Diagnostic) {
         self.diagnostics.push(diagnostic);
+    }
+
+    /// [`Checker::push`] for a mistake that may stand on every token: `make` builds the
+    /// diagnostic, from the file's text, only if the sink keeps it.
+    fn push_with(&mut self, code: Code, span: Span, make: impl FnOnce(&'a str) -> Diagnostic) {
+        let text = self.text;
+        self.diagnostics.push_with(code, span, || make(text));
     }
 
     // ---- Declarations ----
@@ -571,19 +599,21 @@ impl<'a> Checker<'a, '_> {
                 // the parser had already closed in error recovery: nothing more to say.
                 NodeKind::Stray(StrayKind::End | StrayKind::RParen)
                     if node.span.start == node.span.end => {}
-                NodeKind::Stray(StrayKind::End) => self.push(
-                    Diagnostic::new(
-                        Code::UnmatchedEnd,
-                        "`end` without a matching `begin`",
-                        Label::new(node.span, "nothing to close here"),
-                    )
-                    .with_help("remove this `end`, or add the `begin NAME` it closes"),
-                ),
+                NodeKind::Stray(StrayKind::End) => {
+                    self.push_with(Code::UnmatchedEnd, node.span, |_| {
+                        Diagnostic::new(
+                            Code::UnmatchedEnd,
+                            "`end` without a matching `begin`",
+                            Label::new(node.span, "nothing to close here"),
+                        )
+                        .with_help("remove this `end`, or add the `begin NAME` it closes")
+                    })
+                }
                 NodeKind::Stray(StrayKind::RParen) => self.unmatched_paren(node.span),
                 NodeKind::Stray(StrayKind::Bad(kind)) => self.bad_token(kind, node.span),
                 NodeKind::Joint if !self.names_then_stray(run, i, &mut lone_until) => {
-                    let name = self.text(node.span);
-                    self.push(
+                    self.push_with(Code::JointOutsideCompound, node.span, |text| {
+                        let name = &text[node.span.range()];
                         Diagnostic::new(
                             Code::JointOutsideCompound,
                             format!("joint `{name}` outside the description"),
@@ -591,8 +621,8 @@ impl<'a> Checker<'a, '_> {
                         )
                         .with_help(format!(
                             "place joints inside `begin body ... end`; to declare `{name}`, write `{name}: x LOW HIGH;`"
-                        )),
-                    )
+                        ))
+                    })
                 }
                 _ => {
                     // A run of names, numbers, `:` and `;`: one diagnostic for all of it.
@@ -620,14 +650,14 @@ impl<'a> Checker<'a, '_> {
                     } else {
                         "outside the description only declarations `NAME: x LOW HIGH;` may stand"
                     };
-                    self.push(
+                    self.push_with(Code::StrayToken, span, |text| {
                         Diagnostic::new(
                             Code::StrayToken,
-                            format!("unexpected `{}`", self.snippet(span)),
+                            format!("unexpected `{}`", snippet(text, span)),
                             Label::new(span, "this belongs to no declaration and no description"),
                         )
-                        .with_help(help),
-                    );
+                        .with_help(help)
+                    });
                 }
             }
             i += 1;
@@ -660,48 +690,25 @@ impl<'a> Checker<'a, '_> {
         )
     }
 
-    /// The text of a span, shortened for a message.
-    fn snippet(&self, span: Span) -> String {
-        let text: String = self
-            .text(span)
-            .split_whitespace()
-            .collect::<Vec<_>>()
-            .join(" ");
-        if text.chars().count() > 40 {
-            format!("{}…", text.chars().take(40).collect::<String>())
-        } else {
-            text
-        }
-    }
-
     fn unmatched_paren(&mut self, span: Span) {
-        self.push(
+        self.push_with(Code::UnmatchedParen, span, |_| {
             Diagnostic::new(
                 Code::UnmatchedParen,
                 "`)` without a matching `(`",
                 Label::new(span, "no limb to close here"),
             )
-            .with_help("remove this `)`, or open the limb it closes with `(`"),
-        );
+            .with_help("remove this `)`, or open the limb it closes with `(`")
+        });
     }
 
     fn bad_token(&mut self, kind: BadKind, span: Span) {
-        let text = self.text(span);
-        let d = match kind {
-            BadKind::Char => Diagnostic::new(
-                Code::InvalidCharacter,
-                format!("invalid character `{}`", text.escape_debug()),
-                Label::new(span, "not part of any token"),
-            )
-            .with_help("names are letters, digits and `_`; numbers are like `-150` or `12.5`; comments are `/* ... */`"),
-            BadKind::Word => Diagnostic::new(
-                Code::MalformedWord,
-                format!("`{text}` is neither a name nor a number"),
-                Label::new(span, "malformed"),
-            )
-            .with_help("a name starts with a letter or `_` and has only letters, digits and `_`; a number is like `-150` or `12.5`"),
+        let code = match kind {
+            BadKind::Char => Code::InvalidCharacter,
+            BadKind::Word => Code::MalformedWord,
         };
-        self.push(d);
+        self.push_with(code, span, |text| {
+            bad_token(kind, span, &text[span.range()])
+        });
     }
 
     // ---- Description ----
@@ -829,16 +836,16 @@ impl<'a> Checker<'a, '_> {
     fn report_strays(&mut self, strays: &mut Vec<Span>) {
         if let (Some(first), Some(last)) = (strays.first(), strays.last()) {
             let span = first.cover(*last);
-            self.push(
+            self.push_with(Code::StrayToken, span, |text| {
                 Diagnostic::new(
                     Code::StrayToken,
-                    format!("unexpected `{}` in the description", self.snippet(span)),
+                    format!("unexpected `{}` in the description", snippet(text, span)),
                     Label::new(span, "only joint names, limbs and compounds belong here"),
                 )
                 .with_help(
                     "numbers, `:` and `;` belong in declarations, which come before `begin body`",
-                ),
-            );
+                )
+            });
         }
         strays.clear();
     }
@@ -979,7 +986,7 @@ impl<'a> Checker<'a, '_> {
 
     #[cold]
     fn placed_twice(&mut self, name: &str, again: Span, first: Span) {
-        self.push(
+        self.push_with(Code::JointPlacedTwice, again, |_| {
             Diagnostic::new(
                 Code::JointPlacedTwice,
                 format!("joint `{name}` is placed twice"),
@@ -987,8 +994,8 @@ impl<'a> Checker<'a, '_> {
             )
             .with_secondary(first, "first placed here")
             .with_note("every joint has one place in the tree: one parent, one position")
-            .with_help("rename one of them (e.g. `l_` and `r_` for the two sides), or remove one"),
-        );
+            .with_help("rename one of them (e.g. `l_` and `r_` for the two sides), or remove one")
+        });
     }
 
     // ---- Symbol table ----
@@ -1018,7 +1025,6 @@ impl<'a> Checker<'a, '_> {
             .filter(|&j| figure.declared_at[j as usize].is_none())
             .map(|j| figure.names.get(j));
         let mut suggester = Suggester::new(rigid);
-        let mut diagnostics = Vec::new();
         for d in unplaced {
             let declared_at = self.tree.decls[d].name;
             let name = self.text(declared_at);
@@ -1030,27 +1036,85 @@ impl<'a> Checker<'a, '_> {
             if !report {
                 continue;
             }
-            let mut d = Diagnostic::new(
-                Code::DeclaredNotPlaced,
-                format!("joint `{name}` is declared but never placed"),
-                Label::new(declared_at, "declared here"),
-            );
-            d = match suggester.suggest(name) {
-                Some(near) => {
-                    let at = figure.placed_at[figure.joint(near).unwrap_or(0) as usize];
-                    d.with_secondary(at, format!("`{near}` is placed here, undeclared"))
+            self.push_with(Code::DeclaredNotPlaced, declared_at, |_| {
+                declared_not_placed(figure, &mut suggester, name, declared_at)
+            });
+        }
+    }
+}
+
+/// W0205 for `name`, with the undeclared joint it was probably meant to be, if any.
+fn declared_not_placed(
+    figure: &Figure,
+    suggester: &mut Suggester,
+    name: &str,
+    declared_at: Span,
+) -> Diagnostic {
+    let mut d = Diagnostic::new(
+        Code::DeclaredNotPlaced,
+        format!("joint `{name}` is declared but never placed"),
+        Label::new(declared_at, "declared here"),
+    );
+    d = match suggester.suggest(name) {
+        Some(near) => {
+            let at = figure.placed_at[figure.joint(near).unwrap_or(0) as usize];
+            d.with_secondary(at, format!("`{near}` is placed here, undeclared"))
                         .with_help(format!(
                             "did you mean `{name}` where `{near}` is placed? Rename one so that the names agree"
                         ))
-                }
-                None => d.with_help(format!(
-                    "place `{name}` in the description, or remove its declaration"
-                )),
-            };
-            diagnostics.push(d);
         }
-        self.diagnostics.append(&mut diagnostics);
+        None => d.with_help(format!(
+            "place `{name}` in the description, or remove its declaration"
+        )),
+    };
+    d
+}
+
+/// The diagnostic of a token the lexer found bad: a character or a malformed word.
+fn bad_token(kind: BadKind, span: Span, text: &str) -> Diagnostic {
+    match kind {
+            BadKind::Char => Diagnostic::new(
+                Code::InvalidCharacter,
+                format!("invalid character `{}`", text.escape_debug()),
+                Label::new(span, "not part of any token"),
+            )
+            .with_help("names are letters, digits and `_`; numbers are like `-150` or `12.5`; comments are `/* ... */`"),
+            BadKind::Word => Diagnostic::new(
+                Code::MalformedWord,
+                format!("`{text}` is neither a name nor a number"),
+                Label::new(span, "malformed"),
+            )
+            .with_help("a name starts with a letter or `_` and has only letters, digits and `_`; a number is like `-150` or `12.5`"),
     }
+}
+
+/// The text of a span with its white space runs made single spaces, shortened to 40
+/// characters for a message. Reads no more of a long span than it shows.
+pub(crate) fn snippet(text: &str, span: Span) -> String {
+    let mut words = text[span.range()].split_whitespace();
+    let mut out = String::new();
+    let mut shown = 0;
+    for (i, word) in words.by_ref().enumerate() {
+        if i > 0 {
+            out.push(' ');
+            shown += 1;
+        }
+        for c in word.chars() {
+            if shown == 40 {
+                out.push('…');
+                return out;
+            }
+            out.push(c);
+            shown += 1;
+        }
+        if shown >= 40 {
+            break;
+        }
+    }
+    if words.next().is_some() {
+        out.push('…');
+    }
+    out
 }
 
 /// The value of a word the lexer classified as a number (`[+-]?(digits(.digits*)?|.digits)`).
@@ -1149,7 +1213,7 @@ mod number_tests {
 
 #[cfg(test)]
 mod name_tests {
-    use skel_diagnostics::{Code, FileId};
+    use skel_diagnostics::{Code, FileId, PER_CODE};
     use std::collections::HashMap;
 
     /// Names declared and placed in shuffled orders, some declared twice or thrice, some
@@ -1200,7 +1264,7 @@ mod name_tests {
             let mut pairs: Vec<(u32, u32)> = checked
                 .diagnostics
                 .iter()
-                .filter(|d| d.code == code)
+                .filter(|d| d.code == code && !d.secondary.is_empty())
                 .map(|d| (d.primary.span.start, d.secondary[0].span.start))
                 .collect();
             pairs.sort_unstable();
@@ -1222,9 +1286,24 @@ mod name_tests {
         };
         let duplicates = naive(&declared);
         let twice = naive(&placed);
-        assert!(duplicates.len() > 100 && twice.len() > 100);
-        assert_eq!(reported(Code::DuplicateDeclaration), duplicates);
-        assert_eq!(reported(Code::JointPlacedTwice), twice);
+        assert!(duplicates.len() > PER_CODE && twice.len() > PER_CODE);
+        // The first of each code in reading order are kept, the rest summarised.
+        for (code, all) in [
+            (Code::DuplicateDeclaration, &duplicates),
+            (Code::JointPlacedTwice, &twice),
+        ] {
+            assert_eq!(reported(code), all[..PER_CODE]);
+            let more = format!(
+                "{} more {} diagnostics",
+                all.len() - PER_CODE,
+                code.as_str()
+            );
+            let summaries = checked
+                .diagnostics
+                .iter()
+                .filter(|d| d.message.starts_with(&more));
+            assert_eq!(summaries.count(), 1, "{more}");
+        }
 
         let figure = &checked.figure;
         let mut first_joint: HashMap<&str, u32> = HashMap::new();

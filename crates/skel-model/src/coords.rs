@@ -3,7 +3,7 @@
 
 use crate::figure::{Axis, Figure, JointId, NO_PARENT};
 use crate::suggest::Suggester;
-use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
+use skel_diagnostics::{Code, Diagnostic, Diagnostics, FileId, Label, Span};
 use skel_syntax::token::{BadKind, WordKind};
 use skel_syntax::tree::CoordsTree;
 
@@ -17,6 +17,19 @@ pub fn apply_coords(
     text: &str,
     tree: &CoordsTree,
     diagnostics: &mut Vec<Diagnostic>,
+) {
+    // Capped per code (skel_diagnostics::PER_CODE), like the checker's.
+    let mut sink = Diagnostics::new();
+    apply_coords_into(figure, text, tree, &mut sink);
+    diagnostics.extend(sink.finish());
+}
+
+/// [`apply_coords`] into a sink.
+fn apply_coords_into(
+    figure: &mut Figure,
+    text: &str,
+    tree: &CoordsTree,
+    diagnostics: &mut Diagnostics,
 ) {
     let file = tree.file;
     figure.orientations.clear();
@@ -39,22 +52,17 @@ pub fn apply_coords(
             run = run.cover(next);
             strays.next();
         }
-        let words: Vec<&str> = slice(run).split_whitespace().collect();
-        let mut snippet = words.join(" ");
-        if snippet.chars().count() > 40 {
-            snippet = format!("{}…", snippet.chars().take(40).collect::<String>());
-        }
-        diagnostics.push(
+        diagnostics.push_with(Code::StrayToken, run, || {
             Diagnostic::new(
                 Code::StrayToken,
                 format!(
                     "unexpected `{}` in a coordinate file",
-                    snippet.escape_debug()
+                    crate::check::snippet(text, run).escape_debug()
                 ),
                 Label::new(run, "expected a line `NAME: X Y Z;`"),
             )
-            .with_help("each line names a joint and gives its position: `l_knee: 0.09 0.50 0.0;`"),
-        );
+            .with_help("each line names a joint and gives its position: `l_knee: 0.09 0.50 0.0;`")
+        });
     }
     for entry in &tree.entries {
         let name = slice(entry.name);
@@ -123,7 +131,7 @@ fn values(
     words: &[skel_syntax::tree::Word],
     name: &str,
     line: Span,
-    diagnostics: &mut Vec<Diagnostic>,
+    diagnostics: &mut Diagnostics,
 ) -> Option<[f64; 3]> {
     let mut out = [0.0; 3];
     let mut ok = true;
@@ -340,7 +348,7 @@ fn clause(
     keyword: &skel_syntax::tree::Word,
     words: &[skel_syntax::tree::Word],
     name: &str,
-    diagnostics: &mut Vec<Diagnostic>,
+    diagnostics: &mut Diagnostics,
 ) -> Option<Orientation> {
     const EXAMPLE: &str = "`axis 0 0 20 XYZ`";
     // The order is the first name (not `nan` or `inf`, which are bad angles); the angles are
@@ -475,10 +483,13 @@ fn clause(
     ok.then_some(Orientation { degrees, order })
 }
 
-fn missing(figure: &Figure, file: FileId, len: usize, diagnostics: &mut Vec<Diagnostic>) {
+fn missing(figure: &Figure, file: FileId, len: usize, diagnostics: &mut Diagnostics) {
     let eof = Span::new(file, len..len);
+    // A joint placed twice (E0204) has one line of coordinates, which the first placement
+    // takes: the repeat is not missing any.
     let missing: Vec<JointId> = (0..figure.len() as JointId)
         .filter(|&j| figure.coords_at[j as usize].is_none())
+        .filter(|&j| figure.joint(figure.name(j)) == Some(j))
         .collect();
     for &j in missing.iter().take(MISSING_REPORTED) {
         let name = figure.name(j);
@@ -512,7 +523,7 @@ fn missing(figure: &Figure, file: FileId, len: usize, diagnostics: &mut Vec<Diag
 
 /// Warns where a joint sits exactly on its parent. The edge from the top node is not a bone
 /// (`body` is the figure's reference frame), so it is exempt.
-fn zero_length(figure: &Figure, diagnostics: &mut Vec<Diagnostic>) {
+fn zero_length(figure: &Figure, diagnostics: &mut Diagnostics) {
     for j in 0..figure.len() {
         let p = figure.parent[j];
         if p == NO_PARENT || figure.parent[p as usize] == NO_PARENT {
@@ -628,6 +639,18 @@ mod tests {
         assert!(checked.diagnostics.is_empty(), "{:?}", checked.diagnostics);
         assert!(!checked.figure.has_orientations());
         assert_eq!(checked.figure.orientation(1), IDENTITY);
+    }
+
+    #[test]
+    fn a_joint_placed_twice_needs_one_line_of_coordinates() {
+        let mut checked = crate::check_skeleton("begin body (head jaw) (neck jaw) end", FileId(0));
+        crate::apply_coords_text(
+            &mut checked,
+            "body: 0 0 0;\nhead: 0 1 0;\njaw: 0 2 0;\nneck: 1 1 0;",
+            FileId(1),
+        );
+        let codes: Vec<Code> = checked.diagnostics.iter().map(|d| d.code).collect();
+        assert_eq!(codes, [Code::JointPlacedTwice]);
     }
 
     #[test]

@@ -586,8 +586,12 @@ fn megabyte_names() {
             .iter()
             .filter(|&&c| c == "E0301")
             .count(),
-        3000
+        // The first of the 3000, then one summary of the rest (skel_diagnostics::PER_CODE).
+        skel_diagnostics::PER_CODE + 1
     );
+    assert!(checked.diagnostics.iter().any(|d| d
+        .message
+        .starts_with(&format!("{} more E0301", 3000 - skel_diagnostics::PER_CODE))));
 }
 
 // ---- A 100 MB file ----

@@ -296,6 +296,24 @@ fn ariadne_text(text: &str) -> String {
     out
 }
 
+/// A diagnostic about a file as a whole (one that cannot be read, say), in a file with no
+/// text: `error[E0901]: message`, then its notes and help, with nothing to quote.
+fn render_whole_file(d: &Diagnostic) -> String {
+    format!("{}[{}]: {}\n", d.severity, d.code.as_str(), d.message) + &notes_and_help(d)
+}
+
+/// A diagnostic's notes and help as indented lines, for the forms that quote no source.
+fn notes_and_help(d: &Diagnostic) -> String {
+    let mut out = String::new();
+    for note in &d.notes {
+        out.push_str(&format!("  = note: {note}\n"));
+    }
+    if let Some(help) = &d.help {
+        out.push_str(&format!("  = help: {help}\n"));
+    }
+    out
+}
+
 /// Lines longer than this (in bytes) are not quoted in human output.
 pub const LONG_LINE: usize = 1000;
 
@@ -323,17 +341,17 @@ pub fn render_human(diagnostics: &[Diagnostic], map: &SourceMap, color: bool) ->
         let spans = std::iter::once(&d.primary)
             .chain(&d.secondary)
             .map(|l| l.span);
+        let nothing_to_quote = map.text(d.primary.span.file).is_empty();
+        if nothing_to_quote {
+            out.extend_from_slice(render_whole_file(d).as_bytes());
+            continue;
+        }
         if spans
             .into_iter()
             .any(|s| map.line_len(s.file, s.start) > LONG_LINE)
         {
             out.extend_from_slice(render_short(d, map).as_bytes());
-            for note in &d.notes {
-                out.extend_from_slice(format!("  = note: {note}\n").as_bytes());
-            }
-            if let Some(help) = &d.help {
-                out.extend_from_slice(format!("  = help: {help}\n").as_bytes());
-            }
+            out.extend_from_slice(notes_and_help(d).as_bytes());
             continue;
         }
         let (kind, primary_color) = match d.severity {
@@ -383,6 +401,16 @@ struct JsonReport<'a> {
     /// Bumped when a field changes meaning or disappears; new fields may appear any time.
     version: u32,
     diagnostics: Vec<JsonDiagnostic<'a>>,
+    messages: &'a [Message],
+}
+
+/// A message of a command about itself rather than about a place in a file ("nothing was
+/// written", "wrote 89 frames to walk.json"), for the JSON document's `messages`.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Message {
+    /// `error`, `warning` or `info`.
+    pub level: &'static str,
+    pub message: String,
 }
 
 #[derive(Serialize)]
@@ -419,8 +447,18 @@ fn json_label<'a>(label: &'a skel_diagnostics::Label, map: &'a SourceMap) -> Jso
     }
 }
 
-/// `{"version": 1, "diagnostics": [...]}`, documented in `docs/diagnostics.md`.
+/// `{"version": 1, "diagnostics": [...], "messages": []}`, documented in
+/// `docs/diagnostics.md`.
 pub fn render_json(diagnostics: &[Diagnostic], map: &SourceMap) -> String {
+    render_json_document(diagnostics, map, &[])
+}
+
+/// The JSON document of a command: its diagnostics and its own messages.
+pub fn render_json_document(
+    diagnostics: &[Diagnostic],
+    map: &SourceMap,
+    messages: &[Message],
+) -> String {
     let report = JsonReport {
         version: 1,
         diagnostics: diagnostics
@@ -436,6 +474,7 @@ pub fn render_json(diagnostics: &[Diagnostic], map: &SourceMap) -> String {
                 notes: &d.notes,
             })
             .collect(),
+        messages,
     };
     let mut text =
         serde_json::to_string_pretty(&report).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));

@@ -13,7 +13,7 @@
 use crate::motor::MotorRun;
 use crate::processor::{Limit, LimitKind, Outcome, Processor, Refusal, Request};
 use crate::script::{Op, Program};
-use skel_diagnostics::{number, Code, Diagnostic, Label, Severity, Span};
+use skel_diagnostics::{number, Code, Diagnostic, Diagnostics, Label, Severity, Span};
 pub use skel_frames::FrameSink;
 use std::collections::HashMap;
 
@@ -43,6 +43,7 @@ pub fn run_program(
         done: 0,
         reports: Vec::new(),
         seen: HashMap::new(),
+        omitted: Diagnostics::new(),
     };
     if options.initial_frame {
         runner.emit()?;
@@ -60,8 +61,15 @@ struct Runner<'a> {
     done: u64,
     /// Diagnostics, one per statement and problem, with how often it happened.
     reports: Vec<(Diagnostic, u64)>,
+    /// Where each statement and problem is in `reports`; [`NOT_KEPT`] past the cap.
     seen: HashMap<(Span, Code), usize>,
+    /// Counts the statements and problems of each code, to keep the first
+    /// [`skel_diagnostics::PER_CODE`] of them and summarise the rest.
+    omitted: Diagnostics,
 }
+
+/// [`Runner::seen`] of a statement and problem that is counted but not kept.
+const NOT_KEPT: usize = usize::MAX;
 
 impl Runner<'_> {
     fn emit(&mut self) -> std::io::Result<()> {
@@ -277,10 +285,14 @@ impl Runner<'_> {
     fn report(&mut self, d: Diagnostic) {
         let key = (d.primary.span, d.code);
         match self.seen.get(&key) {
+            Some(&NOT_KEPT) => {}
             Some(&i) => self.reports[i].1 += 1,
-            None => {
+            None if self.omitted.admit(d.code, d.primary.span) => {
                 self.seen.insert(key, self.reports.len());
                 self.reports.push((d, 1));
+            }
+            None => {
+                self.seen.insert(key, NOT_KEPT);
             }
         }
     }
@@ -296,6 +308,7 @@ impl Runner<'_> {
                     d
                 }
             })
+            .chain(self.omitted.finish())
             .collect();
         skel_diagnostics::sort_diagnostics(&mut out);
         out

@@ -8,7 +8,7 @@
 
 use crate::motor::{self, Arg, Call, ParamKind};
 use crate::processor::Request;
-use skel_diagnostics::{Code, Diagnostic, Label, Span};
+use skel_diagnostics::{Code, Diagnostic, Diagnostics, Label, Span};
 use skel_model::suggest::Suggester;
 use skel_model::{Axis, Figure, JointId};
 use skel_syntax::moves::{MovesTree, Stmt, StmtKind};
@@ -103,7 +103,7 @@ pub fn check_script(
         tree,
         text,
         figure,
-        diagnostics: Vec::new(),
+        diagnostics: Diagnostics::new(),
         suggester: None,
         max_frames: options.max_frames,
     };
@@ -131,15 +131,36 @@ pub fn check_script(
             );
         }
     }
-    skel_diagnostics::sort_diagnostics(&mut checker.diagnostics);
-    (Program { ops, frames }, checker.diagnostics)
+    let mut diagnostics = checker.diagnostics.finish();
+    skel_diagnostics::sort_diagnostics(&mut diagnostics);
+    (Program { ops, frames }, diagnostics)
+}
+
+/// E0407 for a statement `name` that is no motor program, with the nearest one's name.
+fn unknown_program(name: &str, head: Span) -> Diagnostic {
+    let names: Vec<&str> = motor::PROGRAMS.iter().map(|p| p.name).collect();
+    let suggestion = Suggester::new(names.iter().copied()).suggest(name);
+    let d = Diagnostic::new(
+        Code::UnknownProgram,
+        format!("`{name}` is neither a request nor a motor program"),
+        Label::new(head, "unknown statement"),
+    );
+    match suggestion {
+        Some(s) => d.with_help(format!("did you mean `{s}`?")),
+        None => d.with_help(format!(
+            "a statement is bend, pivot, frame, reset, repeat, together, or a motor program: {}",
+            names.join(", ")
+        )),
+    }
 }
 
 struct Checker<'a> {
     tree: &'a MovesTree,
     text: &'a str,
     figure: &'a Figure,
-    diagnostics: Vec<Diagnostic>,
+    /// Capped per code (skel_diagnostics::PER_CODE): a million lines of the same mistake
+    /// cost a count each.
+    diagnostics: Diagnostics,
     suggester: Option<Suggester<'a>>,
     /// The most frames the script may make, checked per motor program call before it plans.
     max_frames: u64,
@@ -300,6 +321,14 @@ impl<'a> Checker<'a> {
             return Some(j);
         }
         let figure = self.figure;
+        if !self
+            .diagnostics
+            .has_room(Code::UnknownJoint, word.span.file)
+        {
+            // Counted for the summary; the "did you mean" search is spared.
+            self.diagnostics.admit(Code::UnknownJoint, word.span);
+            return None;
+        }
         let suggestion = self
             .suggester
             .get_or_insert_with(|| Suggester::new(figure.names.iter()))
@@ -498,21 +527,10 @@ impl<'a> Checker<'a> {
     fn call(&mut self, stmt: &Stmt) -> Option<Op> {
         let name = &self.text[stmt.head.range()];
         let Some(spec) = motor::find(name) else {
-            let names: Vec<&str> = motor::PROGRAMS.iter().map(|p| p.name).collect();
-            let suggestion = Suggester::new(names.iter().copied()).suggest(name);
-            let mut d = Diagnostic::new(
-                Code::UnknownProgram,
-                format!("`{name}` is neither a request nor a motor program"),
-                Label::new(stmt.head, "unknown statement"),
-            );
-            d = match suggestion {
-                Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                None => d.with_help(format!(
-                    "a statement is bend, pivot, frame, reset, repeat, together, or a motor program: {}",
-                    names.join(", ")
-                )),
-            };
-            self.diagnostics.push(d);
+            self.diagnostics
+                .push_with(Code::UnknownProgram, stmt.head, || {
+                    unknown_program(name, stmt.head)
+                });
             return None;
         };
         let words = self.tree.words(stmt);

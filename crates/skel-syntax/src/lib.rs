@@ -28,7 +28,7 @@ pub mod tree;
 
 use builder::{CoordsBuilder, SkelBuilder};
 use lexer::{Lexer, Opener};
-use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
+use skel_diagnostics::{Code, Diagnostic, Diagnostics, FileId, Label, Span};
 use std::borrow::Cow;
 
 pub use moves::{parse_moves, MovesTree, ParsedMoves};
@@ -103,11 +103,11 @@ fn parse_skeleton_lexed(
     lexer.comments = comments;
     lexer.comments.clear();
     let result = generated::skeleton::FileParser::new().parse(&mut builder, lexer.by_ref());
-    let mut diagnostics = std::mem::take(&mut lexer.diagnostics);
+    let mut diagnostics = Diagnostics::new();
     if let Err(error) = result {
         diagnostics.push(internal_error(text, file, &format!("{error:?}")));
     }
-    finish(&mut diagnostics, &mut builder.sink, &lexer, text, file);
+    let diagnostics = finish(diagnostics, &mut builder.sink, &lexer, text, file);
     ParsedSkeleton {
         tree: SkelTree {
             comments: lexer.comments,
@@ -125,11 +125,11 @@ pub fn parse_coords(text: &str, file: FileId) -> ParsedCoords {
     // Brackets mean nothing in a coordinate file: strays, not unclosed constructs.
     lexer.structural = false;
     let result = generated::coords::FileParser::new().parse(&mut builder, lexer.by_ref());
-    let mut diagnostics = std::mem::take(&mut lexer.diagnostics);
+    let mut diagnostics = Diagnostics::new();
     if let Err(error) = result {
         diagnostics.push(internal_error(text, file, &format!("{error:?}")));
     }
-    finish(&mut diagnostics, &mut builder.sink, &lexer, text, file);
+    let diagnostics = finish(diagnostics, &mut builder.sink, &lexer, text, file);
     ParsedCoords {
         tree: CoordsTree {
             comments: lexer.comments,
@@ -139,23 +139,28 @@ pub fn parse_coords(text: &str, file: FileId) -> ParsedCoords {
     }
 }
 
+/// Every diagnostic of a parse, in reading order: the lexer's (comments), the parser's, and
+/// what is left open at the end of the file. Through one sink, capped per code.
 fn finish(
-    diagnostics: &mut Vec<Diagnostic>,
+    mut diagnostics: Diagnostics,
     sink: &mut builder::ErrorSink<'_>,
     lexer: &Lexer<'_>,
     text: &str,
     file: FileId,
-) {
-    diagnostics.append(&mut sink.diagnostics);
+) -> Vec<Diagnostic> {
+    lexer::comment_diagnostics(text, &lexer.comments, &mut diagnostics);
+    diagnostics.extend(sink.diagnostics.drain(..));
     if lexer.unclosed.is_empty() {
-        diagnostics.append(&mut sink.at_eof);
+        diagnostics.extend(sink.at_eof.drain(..));
     } else {
-        unclosed_at_eof(diagnostics, &lexer.unclosed, text, file);
+        unclosed_at_eof(&mut diagnostics, &lexer.unclosed, text, file);
     }
     if let Some(at) = lexer.stopped_at {
         diagnostics.push(stopped_early(file, at));
     }
-    skel_diagnostics::sort_diagnostics(diagnostics);
+    let mut diagnostics = diagnostics.finish();
+    skel_diagnostics::sort_diagnostics(&mut diagnostics);
+    diagnostics
 }
 
 /// The diagnostic for a parse the lexer ended early, past [`lexer::MAX_RECOVERIES`] errors.
@@ -175,7 +180,7 @@ pub(crate) fn stopped_early(file: FileId, at: usize) -> Diagnostic {
 const UNCLOSED_REPORTED: usize = 10;
 
 /// One diagnostic per `begin` or `(` still open at the end of the file, innermost first.
-fn unclosed_at_eof(diagnostics: &mut Vec<Diagnostic>, open: &[Opener], text: &str, file: FileId) {
+fn unclosed_at_eof(diagnostics: &mut Diagnostics, open: &[Opener], text: &str, file: FileId) {
     let eof = Span::new(file, text.len()..text.len());
     for opener in open.iter().rev().take(UNCLOSED_REPORTED) {
         diagnostics.push(match *opener {

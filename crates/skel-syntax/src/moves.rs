@@ -12,7 +12,7 @@ use crate::lexer::Lexer;
 use crate::token::{BadKind, Comment, Tok, WordKind};
 use crate::tree::Word;
 use lalrpop_util::{ErrorRecovery, ParseError};
-use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
+use skel_diagnostics::{Code, Diagnostic, Diagnostics, FileId, Label, Span};
 
 /// A token of a movement script.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -233,14 +233,9 @@ impl<'a> MovesLexer<'a> {
         token
     }
 
-    /// The lexer's own diagnostics and comments, and where it stopped early, once the parse
-    /// is over.
-    pub(crate) fn into_parts(self) -> (Vec<Diagnostic>, Vec<Comment>, Option<usize>) {
-        (
-            self.inner.diagnostics,
-            self.inner.comments,
-            self.inner.stopped_at,
-        )
+    /// The lexer's comments, and where it stopped early, once the parse is over.
+    pub(crate) fn into_parts(self) -> (Vec<Comment>, Option<usize>) {
+        (self.inner.comments, self.inner.stopped_at)
     }
 }
 
@@ -512,7 +507,10 @@ pub fn parse_moves(text: &str, file: FileId) -> ParsedMoves {
     let mut lexer = MovesLexer::new(text, file, &recoveries);
     let result = crate::generated::moves::ScriptParser::new().parse(&mut builder, lexer.by_ref());
     let unclosed = std::mem::take(&mut lexer.unclosed);
-    let (mut diagnostics, comments, stopped_at) = lexer.into_parts();
+    let (comments, stopped_at) = lexer.into_parts();
+    // Capped per code, like every parse's.
+    let mut diagnostics = Diagnostics::new();
+    crate::lexer::comment_diagnostics(text, &comments, &mut diagnostics);
     if let Err(error) = result {
         diagnostics.push(Diagnostic::new(
             Code::UnexpectedToken,
@@ -523,7 +521,7 @@ pub fn parse_moves(text: &str, file: FileId) -> ParsedMoves {
             ),
         ));
     }
-    diagnostics.append(&mut builder.diagnostics);
+    diagnostics.extend(builder.diagnostics.drain(..));
     let eof = Span::new(file, text.len()..text.len());
     for &at in unclosed.iter().rev().take(10) {
         let keyword = if text[at..].starts_with("repeat") {
@@ -547,6 +545,7 @@ pub fn parse_moves(text: &str, file: FileId) -> ParsedMoves {
     if let Some(at) = stopped_at {
         diagnostics.push(crate::stopped_early(file, at));
     }
+    let mut diagnostics = diagnostics.finish();
     skel_diagnostics::sort_diagnostics(&mut diagnostics);
     let mut tree = builder.tree;
     tree.top = builder.pending;

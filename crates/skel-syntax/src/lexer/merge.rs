@@ -72,7 +72,7 @@ impl Lexer<'_> {
     /// byte that can neither end a declaration nor start a comment or a keyword, and looks
     /// closer only at those ([`DECL_STOP`]).
     fn merge_decl(&mut self) -> Option<usize> {
-        let (pos, comments, diagnostics) = (self.pos, self.comments.len(), self.diagnostics.len());
+        let (pos, comments) = (self.pos, self.comments.len());
         let bytes = self.bytes;
         let mut at = self.pos;
         loop {
@@ -103,21 +103,19 @@ impl Lexer<'_> {
                 _ => {
                     self.pos = pos;
                     self.comments.truncate(comments);
-                    self.diagnostics.truncate(diagnostics);
                     return self.merge_decl_word_by_word();
                 }
             }
         }
         self.pos = pos;
         self.comments.truncate(comments);
-        self.diagnostics.truncate(diagnostics);
         None
     }
 
     /// [`Lexer::merge_decl`] a token at a time, for declarations with non-ASCII text.
     #[cold]
     fn merge_decl_word_by_word(&mut self) -> Option<usize> {
-        let (pos, comments, diagnostics) = (self.pos, self.comments.len(), self.diagnostics.len());
+        let (pos, comments) = (self.pos, self.comments.len());
         loop {
             self.skip_trivia();
             let Some(&b) = self.bytes.get(self.pos) else {
@@ -140,7 +138,6 @@ impl Lexer<'_> {
         }
         self.pos = pos;
         self.comments.truncate(comments);
-        self.diagnostics.truncate(diagnostics);
         None
     }
 
@@ -149,13 +146,12 @@ impl Lexer<'_> {
     pub(super) fn merge_decls(&mut self) -> Option<usize> {
         let mut end = self.merge_decl()?;
         loop {
-            let (comments, diagnostics) = (self.comments.len(), self.diagnostics.len());
+            let comments = self.comments.len();
             self.skip_trivia();
             if !self.label_follows() || self.merge_decl().is_none() {
                 // The run ends with the last whole declaration.
                 self.pos = end;
                 self.comments.truncate(comments);
-                self.diagnostics.truncate(diagnostics);
                 return Some(end);
             }
             end = self.pos;
@@ -190,7 +186,7 @@ impl Lexer<'_> {
         let mut merged = merged.borrow_mut();
         let mark = merged.tokens.len();
         merged.tokens.push((begin as u32, begin as u32 + 5));
-        let (pos, comments, diagnostics) = (self.pos, self.comments.len(), self.diagnostics.len());
+        let (pos, comments) = (self.pos, self.comments.len());
         let mut frames = std::mem::take(&mut self.frames);
         frames.clear();
         frames.push(false);
@@ -207,7 +203,6 @@ impl Lexer<'_> {
             self.merge_compounds_from = self.pos.max(pos);
             self.pos = pos;
             self.comments.truncate(comments);
-            self.diagnostics.truncate(diagnostics);
         }
         end
     }
@@ -270,7 +265,7 @@ impl Lexer<'_> {
     /// Called just after a `(`: if names (not labels) and a `)` follow, moves past the `)`
     /// and returns its end; otherwise `None`, with the lexer as it was.
     pub(super) fn merge_limb(&mut self) -> Option<usize> {
-        let (pos, comments, diagnostics) = (self.pos, self.comments.len(), self.diagnostics.len());
+        let (pos, comments) = (self.pos, self.comments.len());
         let mut names = 0;
         loop {
             self.skip_trivia();
@@ -292,7 +287,6 @@ impl Lexer<'_> {
         }
         self.pos = pos;
         self.comments.truncate(comments);
-        self.diagnostics.truncate(diagnostics);
         None
     }
 }

@@ -24,7 +24,7 @@ pub(crate) use merge::{
 };
 
 use crate::token::{BadKind, Comment, Tok};
-use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
+use skel_diagnostics::{Code, Diagnostic, Diagnostics, FileId, Label, Span};
 use std::cell::{Cell, RefCell};
 
 /// An opener the lexer saw: used to report unbalanced `begin`/`end` and parentheses
@@ -44,8 +44,6 @@ pub struct Lexer<'a> {
     pending: Option<(usize, Tok, usize)>,
     /// Comments seen so far, in order.
     pub comments: Vec<Comment>,
-    /// Lexical diagnostics (unterminated comments, `/*` inside comments).
-    pub diagnostics: Vec<Diagnostic>,
     /// `begin`s and `(`s not yet closed, innermost last.
     pub open: Vec<Opener>,
     /// The openers still open at the end of the file, innermost last. The lexer closes each
@@ -101,7 +99,6 @@ impl<'a> Lexer<'a> {
             file,
             pending: None,
             comments: Vec::new(),
-            diagnostics: Vec::new(),
             open: Vec::new(),
         }
     }
@@ -149,8 +146,9 @@ impl<'a> Lexer<'a> {
     }
 
     /// Lexes a comment starting at `self.pos`. Comments do not nest (as in C, which the
-    /// paper's notation follows): the first `*/` ends the comment. A `/*` inside one is
-    /// almost always a mistake, so it gets a warning.
+    /// paper's notation follows): the first `*/` ends the comment. What is wrong with a
+    /// comment is found from the side table afterwards ([`comment_diagnostics`]), so that
+    /// the look-ahead, which reads comments and forgets them, has nothing to undo.
     #[cold]
     #[inline(never)]
     fn comment(&mut self) {
@@ -162,30 +160,6 @@ impl<'a> Lexer<'a> {
             Some(i) => body + i + 2,
             None => self.bytes.len(),
         };
-        let inner_end = close.map_or(end, |i| body + i);
-        if let Some(i) = find_pair(&self.bytes[body..inner_end], b'/', b'*') {
-            let at = body + i;
-            self.diagnostics.push(
-                Diagnostic::new(
-                    Code::NestedCommentOpener,
-                    "`/*` inside a comment",
-                    Label::new(self.span(at, at + 2), "this does not open a nested comment"),
-                )
-                .with_secondary(self.span(start, start + 2), "the comment starts here")
-                .with_note("comments do not nest: the first `*/` ends the comment")
-                .with_help("remove the inner `/*`, or close the first comment before it"),
-            );
-        }
-        if close.is_none() {
-            self.diagnostics.push(
-                Diagnostic::new(
-                    Code::UnterminatedComment,
-                    "unterminated comment",
-                    Label::new(self.span(start, start + 2), "this comment is never closed"),
-                )
-                .with_help("close the comment with `*/`"),
-            );
-        }
         self.comments.push(Comment {
             span: self.span(start, end),
         });
@@ -570,6 +544,48 @@ fn find_pair(haystack: &[u8], a: u8, b: u8) -> Option<usize> {
     None
 }
 
+/// The diagnostics of the comments in `comments` (a lexer's side table over `text`): a `/*`
+/// inside a comment (comments do not nest, so it is almost always a mistake; the first one in
+/// each comment is reported) and a comment never closed (only the last can be).
+pub fn comment_diagnostics(text: &str, comments: &[Comment], sink: &mut Diagnostics) {
+    let bytes = text.as_bytes();
+    for comment in comments {
+        let (start, end) = (comment.span.start as usize, comment.span.end as usize);
+        let closed = end - start >= 4 && bytes[..end].ends_with(b"*/");
+        let inner_end = if closed { end - 2 } else { end };
+        if let Some(i) = find_pair(&bytes[start + 2..inner_end], b'/', b'*') {
+            let at = start + 2 + i;
+            let span = Span::new(comment.span.file, at..at + 2);
+            sink.push_with(Code::NestedCommentOpener, span, || {
+                Diagnostic::new(
+                    Code::NestedCommentOpener,
+                    "`/*` inside a comment",
+                    Label::new(span, "this does not open a nested comment"),
+                )
+                .with_secondary(
+                    Span::new(comment.span.file, start..start + 2),
+                    "the comment starts here",
+                )
+                .with_note("comments do not nest: the first `*/` ends the comment")
+                .with_help("remove the inner `/*`, or close the first comment before it")
+            });
+        }
+        if !closed {
+            sink.push(
+                Diagnostic::new(
+                    Code::UnterminatedComment,
+                    "unterminated comment",
+                    Label::new(
+                        Span::new(comment.span.file, start..start + 2),
+                        "this comment is never closed",
+                    ),
+                )
+                .with_help("close the comment with `*/`"),
+            );
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -622,7 +638,9 @@ mod tests {
             ]
         );
         assert_eq!(lexer.comments.len(), 1);
-        assert_eq!(lexer.diagnostics[0].code, Code::NestedCommentOpener);
+        let mut sink = Diagnostics::new();
+        comment_diagnostics("a /* one /* two */ b */", &lexer.comments, &mut sink);
+        assert_eq!(sink.kept()[0].code, Code::NestedCommentOpener);
     }
 
     #[test]
