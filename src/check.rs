@@ -1,7 +1,7 @@
 //! `skelsim check`: validate skeletons and their coordinate files, reporting every problem.
 
 use crate::exit;
-use crate::files::{collect_jobs, read, Job};
+use crate::files::{collect_jobs, read, Job, Jobs, Problem};
 use skel_diagnostics::{Diagnostic, Severity};
 use skel_model::Checked;
 use skel_report::{Format, SourceMap};
@@ -80,11 +80,8 @@ pub fn run(options: &CheckOptions, out: &mut dyn Write, err: &mut dyn Write) -> 
             });
         }
     } else {
-        let (jobs, errors) = collect_jobs(&options.paths, options.coords.as_deref());
-        for e in &errors {
-            let _ = writeln!(err, "error[E0901]: {e}");
-        }
-        io_failed |= !errors.is_empty();
+        let Jobs { jobs, problems } = collect_jobs(&options.paths, options.coords.as_deref());
+        io_failed |= report_problems(&problems, err);
         if options.coords.is_some() && jobs.len() > 1 {
             let _ = writeln!(
                 err,
@@ -174,6 +171,19 @@ pub fn run(options: &CheckOptions, out: &mut dyn Write, err: &mut dyn Write) -> 
     } else {
         exit::OK
     }
+}
+
+/// Prints what the folder walk could not search (errors) or would not walk again (loops, a
+/// warning); `true` if any is an error.
+pub fn report_problems(problems: &[Problem], err: &mut dyn Write) -> bool {
+    for problem in problems {
+        let _ = if problem.is_error() {
+            writeln!(err, "error[E0901]: {problem}")
+        } else {
+            writeln!(err, "warning: {problem}")
+        };
+    }
+    problems.iter().any(Problem::is_error)
 }
 
 fn plural(n: usize) -> &'static str {

@@ -2,7 +2,7 @@
 //! with a `.bin` beside it) or GLB, through `skel-export` (docs/interchange.md).
 
 use crate::exit;
-use crate::files::write_atomically;
+use crate::files::{outputs_are_safe, roles, write_atomically, Role};
 use skel_export::{ExportError, Motion};
 use skel_report::{Format, SourceMap};
 use std::io::Write;
@@ -60,6 +60,18 @@ pub fn run(command: &ExportCommand, err: &mut dyn Write) -> i32 {
     };
     if command.output.as_os_str() == "-" {
         let _ = writeln!(err, "error: export writes a file: name it with -o FILE");
+        return exit::USAGE_OR_IO;
+    }
+    let mut inputs = crate::files::figure_files(&command.figure, command.coords.as_deref());
+    if let Some(frames) = &command.frames {
+        inputs.push(("the frames", frames.clone()));
+    }
+    let bin = command.output.with_extension("bin");
+    let mut outputs = vec![Role::new("-o", &command.output)];
+    if format == ExportFormat::Gltf {
+        outputs.push(Role::new("the glTF's buffer", &bin));
+    }
+    if !outputs_are_safe(&roles(&inputs), &outputs, err) {
         return exit::USAGE_OR_IO;
     }
     let mut map = SourceMap::new();
@@ -121,25 +133,22 @@ pub fn run(command: &ExportCommand, err: &mut dyn Write) -> i32 {
         }
     };
     let written = match format {
-        ExportFormat::Bvh => write_atomically(
-            &command.output,
-            skel_export::bvh::write(&motion).as_bytes(),
-            None,
-        ),
+        ExportFormat::Bvh => {
+            write_atomically(&command.output, skel_export::bvh::write(&motion).as_bytes())
+        }
         ExportFormat::Glb => match skel_export::gltf::write_glb(&motion) {
-            Ok(bytes) => write_atomically(&command.output, &bytes, None),
+            Ok(bytes) => write_atomically(&command.output, &bytes),
             Err(e) => return cannot_export(err, &loaded.name, &e),
         },
         ExportFormat::Gltf => {
-            let bin = command.output.with_extension("bin");
             let bin_name = bin
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "buffer.bin".to_string());
             match skel_export::gltf::write_gltf(&motion, &bin_name) {
                 // The buffer first: a .gltf is never left naming a .bin that is not there.
-                Ok(files) => write_atomically(&bin, &files.bin, None)
-                    .and_then(|()| write_atomically(&command.output, files.json.as_bytes(), None)),
+                Ok(files) => write_atomically(&bin, &files.bin)
+                    .and_then(|()| write_atomically(&command.output, files.json.as_bytes())),
                 Err(e) => return cannot_export(err, &loaded.name, &e),
             }
         }

@@ -61,51 +61,13 @@ pub fn options_for(file: &Path, overrides: &Overrides) -> Result<FormatOptions, 
     Ok(options)
 }
 
-/// Every `.skel` and `.coords` file under the paths (folders searched recursively, in name
-/// order), or an error for a path that does not exist.
-fn collect(paths: &[PathBuf]) -> (Vec<PathBuf>, Vec<String>) {
-    let mut files = Vec::new();
-    let mut errors = Vec::new();
-    for path in paths {
-        if path.is_dir() {
-            let mut stack = vec![path.clone()];
-            while let Some(dir) = stack.pop() {
-                let mut entries: Vec<PathBuf> = match std::fs::read_dir(&dir) {
-                    Ok(e) => e.filter_map(|e| e.ok().map(|e| e.path())).collect(),
-                    Err(e) => {
-                        errors.push(format!("cannot read folder `{}`: {e}", dir.display()));
-                        continue;
-                    }
-                };
-                entries.sort();
-                let mut subdirs = Vec::new();
-                for p in entries {
-                    if p.is_dir() {
-                        subdirs.push(p);
-                    } else if matches!(
-                        p.extension().and_then(|e| e.to_str()),
-                        Some("skel" | "coords")
-                    ) {
-                        files.push(p);
-                    }
-                }
-                stack.extend(subdirs.into_iter().rev());
-            }
-        } else if path.is_file() {
-            files.push(path.clone());
-        } else {
-            errors.push(format!("`{}` does not exist", path.display()));
-        }
+/// Every `.skel` and `.coords` file under the paths, by the one folder walker (docs/files.md).
+fn collect(paths: &[PathBuf]) -> crate::files::Found {
+    crate::files::Search {
+        extensions: &[crate::files::SKELETON_EXT, crate::files::COORDS_EXT],
+        ..crate::files::Search::default()
     }
-    (files, errors)
-}
-
-/// Writes `text` to `path` atomically: a temporary file in the same folder, flushed to disk,
-/// given the original's permissions, then renamed over it. A crash or a full disk leaves
-/// either the old file or the new one, whole.
-pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    let permissions = std::fs::metadata(path)?.permissions();
-    crate::files::write_atomically(path, text.as_bytes(), Some(permissions))
+    .run(paths)
 }
 
 struct Outcome {
@@ -174,11 +136,10 @@ pub fn run(
         );
         return exit::USAGE_OR_IO;
     }
-    let (files, errors) = collect(&options.paths);
-    for e in &errors {
-        let _ = writeln!(err, "error[E0901]: {e}");
-    }
-    outcome.failed += errors.len();
+    let found = collect(&options.paths);
+    crate::check::report_problems(&found.problems, err);
+    outcome.failed += found.problems.iter().filter(|p| p.is_error()).count();
+    let files = found.files;
     for file in files {
         let bytes = match std::fs::read(&file) {
             Ok(b) => b,
@@ -206,18 +167,7 @@ pub fn run(
                 let _ = out.write_all(diff(&file, &original, &formatted).as_bytes());
             }
             Mode::Write => {
-                let read_only = std::fs::metadata(&file)
-                    .map(|m| m.permissions().readonly())
-                    .unwrap_or(false);
-                let result = if read_only {
-                    Err(std::io::Error::new(
-                        std::io::ErrorKind::PermissionDenied,
-                        "the file is read-only",
-                    ))
-                } else {
-                    write_atomically(&file, &formatted)
-                };
-                if let Err(e) = result {
+                if let Err(e) = crate::files::write_atomically(&file, formatted.as_bytes()) {
                     let _ = writeln!(
                         err,
                         "error[E0901]: cannot write `{}`: {e}; it was left unchanged",

@@ -5,7 +5,7 @@
 //! sources have no errors.
 
 use crate::exit;
-use crate::files::{read, AtomicFile};
+use crate::files::{outputs_are_safe, read, AtomicFile, Role};
 use skel_diagnostics::Diagnostic;
 use skel_import::{ImportOptions, Imported, Input};
 use skel_report::{Format, SourceMap};
@@ -60,6 +60,27 @@ fn load(
     Ok(map.add(path.display().to_string(), text.into_owned()))
 }
 
+/// Why `name` cannot be the stem of the files written (`NAME.skel`, `NAME.coords`,
+/// `NAME.frames.json`) inside the output folder, if it cannot: it must stay a plain file
+/// name in that folder, visible, and short enough for every file system.
+fn name_problem(name: &str) -> Option<&'static str> {
+    if name.is_empty() {
+        Some("it is empty")
+    } else if name.contains(['/', '\\']) {
+        Some("a path separator would write outside the folder, or into another one")
+    } else if name == "." || name == ".." {
+        Some("it names a folder, not a file")
+    } else if name.starts_with('.') {
+        Some("the files would be hidden (their names would start with `.`)")
+    } else if name.chars().any(char::is_control) {
+        Some("it holds a control character")
+    } else if name.len() + ".frames.json".len() > 255 {
+        Some("it is too long for a file name (at most 243 bytes)")
+    } else {
+        None
+    }
+}
+
 /// Runs `skelsim import`; returns the exit code. Diagnostics and messages go to `err`.
 pub fn run(command: &ImportCommand, err: &mut dyn Write) -> i32 {
     let Some(kind) = kind(&command.input) else {
@@ -87,6 +108,21 @@ pub fn run(command: &ImportCommand, err: &mut dyn Write) -> i32 {
             .file_stem()
             .map_or("figure".to_string(), |s| s.to_string_lossy().into_owned())
     });
+    if let Some(why) = name_problem(&name) {
+        let whose = if command.name.is_some() {
+            "--name"
+        } else {
+            "the input's name (its stem)"
+        };
+        let _ = writeln!(
+            err,
+            "error: {whose} `{}` cannot name the files written into `{}`: {why}\n\
+             help: give a plain name, such as --name figure: letters, digits, `-` and `_`",
+            name.escape_debug(),
+            command.output.display()
+        );
+        return exit::USAGE_OR_IO;
+    }
     let mut map = SourceMap::new();
     let mut diagnostics = Vec::new();
     let input = match load(&mut map, &command.input, &mut diagnostics) {
@@ -110,6 +146,18 @@ pub fn run(command: &ImportCommand, err: &mut dyn Write) -> i32 {
     let skel_path = dir.join(format!("{name}.skel"));
     let coords_path = dir.join(format!("{name}.coords"));
     let frames_path = dir.join(format!("{name}.frames.json"));
+    let mut inputs = vec![Role::new("the input", &command.input)];
+    if let Some(motion) = &command.motion {
+        inputs.push(Role::new("the motion", motion));
+    }
+    let outputs = [
+        Role::new("-o", &skel_path),
+        Role::new("-o", &coords_path),
+        Role::new("-o", &frames_path),
+    ];
+    if !outputs_are_safe(&inputs, &outputs, err) {
+        return exit::USAGE_OR_IO;
+    }
     // The written texts get ids of their own, so that a diagnostic about them (an importer
     // bug) renders with their names.
     let options = ImportOptions {
@@ -202,7 +250,7 @@ fn write_outputs(
         files.push(out.into_inner().map_err(|e| e.into_error())?);
     }
     for file in files {
-        file.commit(None)?;
+        file.commit()?;
     }
     Ok(())
 }

@@ -8,6 +8,7 @@ pub mod files;
 pub mod fmt;
 pub mod import;
 pub mod play;
+pub mod progress;
 pub mod render;
 pub mod repl;
 pub mod sim;

@@ -3,7 +3,7 @@
 //! HTTP/1.1 responder (std only: GET and HEAD of the page, nothing else).
 
 use crate::exit;
-use crate::files::{read, write_atomically};
+use crate::files::{outputs_are_safe, read, write_atomically, Role};
 use skel_frames::read_frames;
 use std::io::{Read, Write};
 use std::net::{TcpListener, TcpStream};
@@ -43,6 +43,12 @@ pub fn run(command: &PlayCommand, out: &mut dyn Write, err: &mut dyn Write) -> i
             "error: say where to write the page (-o FILE) or --serve it"
         );
         return exit::USAGE_OR_IO;
+    }
+    if let Some(output) = &command.output {
+        let inputs = [Role::new("the frames", &command.input)];
+        if !outputs_are_safe(&inputs, &[Role::new("-o", output)], err) {
+            return exit::USAGE_OR_IO;
+        }
     }
     let bytes = match read(&command.input) {
         Ok(b) => b,
@@ -102,7 +108,7 @@ pub fn run(command: &PlayCommand, out: &mut dyn Write, err: &mut dyn Write) -> i
                 return exit::USAGE_OR_IO;
             }
         } else {
-            if let Err(e) = write_atomically(output, page.as_bytes(), None) {
+            if let Err(e) = write_atomically(output, page.as_bytes()) {
                 let _ = writeln!(err, "error: cannot write `{}`: {e}", output.display());
                 return exit::USAGE_OR_IO;
             }

@@ -2,7 +2,7 @@
 //! APNG: one frame, the trace of a sequence, an animation, every frame, a contact sheet.
 
 use crate::exit;
-use crate::files::{read, write_atomically};
+use crate::files::{outputs_are_safe, read, roles, write_atomically, Role};
 use skel_frames::{read_frames, Frames};
 use skel_render::raster;
 use skel_render::scene::{Layout, Renderer};
@@ -123,8 +123,73 @@ fn output_kind(path: &Path) -> Option<&'static str> {
     }
 }
 
+/// The most pixels a contact sheet may have: 100 megapixels, 400 MB as RGBA, held twice
+/// while the sheet is put together (its tiles, and the sheet).
+pub const MAX_SHEET_PIXELS: u64 = 100_000_000;
+
+/// The size in pixels of a contact sheet of `count` frames (every `every`-th drawn), its
+/// tiles `width`×`height`, `columns` across (fewer if there are fewer tiles), each with its
+/// caption.
+pub fn sheet_size(
+    count: usize,
+    every: usize,
+    columns: usize,
+    width: u32,
+    height: u32,
+) -> (u64, u64) {
+    let tiles = count.div_ceil(every.max(1)).max(1) as u64;
+    let columns = (columns.max(1) as u64).min(tiles);
+    let rows = tiles.div_ceil(columns);
+    let caption = u64::from(raster::SHEET_CAPTION);
+    (
+        columns * u64::from(width),
+        rows * (u64::from(height) + caption),
+    )
+}
+
+/// `Err` (a message saying what would fit) if the sheet would be more than
+/// [`MAX_SHEET_PIXELS`]: `--size` is each tile's size, so a long sequence needs `--every`.
+fn sheet_fits(
+    count: usize,
+    every: usize,
+    columns: usize,
+    width: u32,
+    height: u32,
+) -> Result<(), String> {
+    let pixels = |every: usize| {
+        let (w, h) = sheet_size(count, every, columns, width, height);
+        w * h
+    };
+    if pixels(every) <= MAX_SHEET_PIXELS {
+        return Ok(());
+    }
+    let (w, h) = sheet_size(count, every, columns, width, height);
+    let tiles = count.div_ceil(every.max(1));
+    let fitting = (every.max(1)..=count).find(|&e| pixels(e) <= MAX_SHEET_PIXELS);
+    let fewer = match fitting {
+        Some(e) => format!("draw fewer tiles (--every {e}) or "),
+        None => String::new(),
+    };
+    Err(format!(
+        "a contact sheet of {tiles} tiles of {width}x{height} pixels (--size is each tile's \
+         size) would be {w}x{h}, {:.1} megapixels, more than the {} megapixels a sheet may \
+         have: {fewer}draw smaller tiles (--size)",
+        (w * h) as f64 / 1e6,
+        MAX_SHEET_PIXELS / 1_000_000
+    ))
+}
+
 /// Runs `skelsim render`; returns the exit code.
 pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
+    let mut inputs = vec![("the input", command.input.clone())];
+    if command.input.extension().is_some_and(|e| e != "json") {
+        inputs = crate::files::figure_files(&command.input, None);
+    }
+    if command.mode != Mode::Each
+        && !outputs_are_safe(&roles(&inputs), &[Role::new("-o", &command.output)], err)
+    {
+        return exit::USAGE_OR_IO;
+    }
     let frames = match load_frames(&command.input) {
         Ok(f) => f,
         Err((code, message)) => {
@@ -141,22 +206,18 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
     let style = &command.style;
     let renderer = Renderer::new(&frames, &layout, style);
     let count = frames.frames.len();
-    let bar = (command.progress && count >= 50 && command.mode != Mode::Frame(0)).then(|| {
-        let bar = indicatif::ProgressBar::new(count as u64);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} rendering [{bar:40}] {pos}/{len} frames ({per_sec}, {eta} left)",
-            )
-            .expect("a valid template")
-            .progress_chars("=> "),
-        );
-        bar
-    });
-    let tick = |n: usize| {
-        if let Some(bar) = &bar {
-            bar.set_position(n as u64);
-        }
+    // Only what draws many pictures shows a bar, counting the pictures drawn.
+    let pictures = match command.mode {
+        Mode::Frame(_) | Mode::Trace { .. } => 0,
+        Mode::Sheet { every, .. } => count.div_ceil(every.max(1)),
+        Mode::Animate | Mode::Each => count,
     };
+    let progress = crate::progress::Progress::new(
+        command.progress && pictures >= 50,
+        pictures as u64,
+        "rendering",
+    );
+    let mut tick = |n: usize| progress.set(n as u64);
     let result: Result<String, String> = (|| {
         if command.mode == Mode::Each {
             std::fs::create_dir_all(&command.output).map_err(|e| e.to_string())?;
@@ -171,10 +232,9 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
                         "svg" => skel_render::svg::to_svg(&picture, &title).into_bytes(),
                         _ => raster::png(&picture),
                     };
-                    write_atomically(&path, &bytes, None)
-                        .map_err(|e| format!("{}: {e}", path.display()))
+                    write_atomically(&path, &bytes).map_err(|e| format!("{}: {e}", path.display()))
                 },
-                &tick,
+                &mut tick,
             );
             written.into_iter().collect::<Result<Vec<()>, String>>()?;
             return Ok(format!(
@@ -217,7 +277,7 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
                     .into_bytes()
             }
             (Mode::Animate, "gif" | "apng") => {
-                let pixmaps = raster::rasterize_all(count, |i| renderer.frame(i), &tick);
+                let pixmaps = raster::rasterize_all(count, |i| renderer.frame(i), &mut tick);
                 if kind == "gif" {
                     raster::gif(&pixmaps, fps)?
                 } else {
@@ -225,9 +285,10 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
                 }
             }
             (Mode::Sheet { every, columns }, "png") => {
+                sheet_fits(count, *every, *columns, command.width, command.height)?;
                 let shown: Vec<usize> = (0..count).step_by((*every).max(1)).collect();
                 let pixmaps =
-                    raster::rasterize_all(shown.len(), |k| renderer.frame(shown[k]), &tick);
+                    raster::rasterize_all(shown.len(), |k| renderer.frame(shown[k]), &mut tick);
                 let tiles: Vec<(usize, _)> = shown.into_iter().zip(pixmaps).collect();
                 raster::contact_sheet(&tiles, *columns, style.background)
                     .encode_png()
@@ -251,13 +312,11 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
                 ))
             }
         };
-        write_atomically(&command.output, &bytes, None)
+        write_atomically(&command.output, &bytes)
             .map_err(|e| format!("cannot write `{}`: {e}", command.output.display()))?;
         Ok(format!("wrote {}", command.output.display()))
     })();
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
+    progress.finish();
     match result {
         Ok(message) => {
             let _ = writeln!(err, "{message}");

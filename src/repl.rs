@@ -7,7 +7,7 @@
 //! with every problem reported and nothing done.
 
 use crate::exit;
-use crate::files::AtomicFile;
+use crate::files::{check_outputs, outputs_are_safe, roles, AtomicFile, Role};
 use crate::sim::load_figure;
 use skel_diagnostics::{Code, Diagnostic, FileId};
 use skel_frames::JsonFrames;
@@ -63,10 +63,18 @@ struct Session<'a> {
     fps: f64,
     out: &'a mut dyn Write,
     format: Format,
+    /// The figure's files, which `save` and `write` must not overwrite.
+    inputs: Vec<(&'static str, PathBuf)>,
 }
 
 /// Runs the prompt; returns the exit code.
 pub fn run(command: &ReplCommand, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
+    let inputs = crate::files::figure_files(&command.figure, command.coords.as_deref());
+    if let Some(output) = &command.output {
+        if !outputs_are_safe(&roles(&inputs), &[Role::new("-o", output)], err) {
+            return exit::USAGE_OR_IO;
+        }
+    }
     let mut map = SourceMap::new();
     let loaded = match load_figure(&mut map, &command.figure, command.coords.as_deref()) {
         Ok(l) => l,
@@ -99,6 +107,7 @@ pub fn run(command: &ReplCommand, out: &mut dyn Write, err: &mut dyn Write) -> i
         fps: command.fps,
         out,
         format,
+        inputs,
     };
     use std::io::IsTerminal;
     let code = if std::io::stdin().is_terminal() {
@@ -437,8 +446,9 @@ impl Session<'_> {
                     text.push_str(entry.text.trim_end());
                     text.push('\n');
                 }
-                let result =
-                    crate::files::write_atomically(Path::new(words[1]), text.as_bytes(), None);
+                let result = self.safe_output(words[1]).and_then(|()| {
+                    crate::files::write_atomically(Path::new(words[1]), text.as_bytes())
+                });
                 let _ = match result {
                     Ok(()) => writeln!(
                         self.out,
@@ -450,7 +460,10 @@ impl Session<'_> {
                 };
             }
             "write" => {
-                let _ = match self.write_frames(Path::new(words[1])) {
+                let written = self
+                    .safe_output(words[1])
+                    .and_then(|()| self.write_frames(Path::new(words[1])));
+                let _ = match written {
                     Ok(()) => writeln!(
                         self.out,
                         "wrote {} frames to {}",
@@ -465,6 +478,12 @@ impl Session<'_> {
         true
     }
 
+    /// `Err` if writing `path` would overwrite one of the figure's files.
+    fn safe_output(&self, path: &str) -> std::io::Result<()> {
+        let output = [Role::new("the file to write", Path::new(path))];
+        check_outputs(&roles(&self.inputs), &output).map_err(std::io::Error::other)
+    }
+
     fn write_frames(&self, path: &Path) -> std::io::Result<()> {
         let file = AtomicFile::create(path)?;
         let mut sink = JsonFrames::new(std::io::BufWriter::new(file), self.sim.figure(), self.fps)?;
@@ -472,7 +491,7 @@ impl Session<'_> {
             sink.frame(pose)?;
         }
         let file = sink.finish()?.into_inner().map_err(|e| e.into_error())?;
-        file.commit(None)
+        file.commit()
     }
 }
 

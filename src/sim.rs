@@ -2,7 +2,7 @@
 //! Also the loading both `run` and `repl` share.
 
 use crate::exit;
-use crate::files::{read, AtomicFile, COORDS_EXT};
+use crate::files::{outputs_are_safe, read, roles, AtomicFile, Role, COORDS_EXT};
 use skel_diagnostics::{Diagnostic, Severity};
 use skel_frames::{CsvFrames, JsonFrames};
 use skel_model::Checked;
@@ -136,6 +136,16 @@ pub fn check_script_bytes(
 /// Runs `skelsim run`; returns the exit code. Diagnostics and messages go to `err` (the
 /// frames may be going to standard output).
 pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
+    if let Some(output) = &command.output {
+        let mut inputs = crate::files::figure_files(&command.figure, command.coords.as_deref());
+        if command.script_text.is_none() {
+            inputs.push(("the script", command.script.clone()));
+        }
+        let outputs = [Role::new("-o", output)];
+        if !outputs_are_safe(&roles(&inputs), &outputs, err) {
+            return exit::USAGE_OR_IO;
+        }
+    }
     let mut map = SourceMap::new();
     let loaded = match load_figure(&mut map, &command.figure, command.coords.as_deref()) {
         Ok(l) => l,
@@ -209,7 +219,7 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
             let clean =
                 !d.iter().any(Diagnostic::is_error) && (!command.deny_warnings || d.is_empty());
             if clean {
-                file.commit(None)?;
+                file.commit()?;
             }
             Ok(d)
         }),
@@ -290,22 +300,14 @@ fn write_frames<W: Write>(
         strict: command.strict,
         initial_frame: true,
     };
-    let bar = (command.progress && program.frames >= 2_000).then(|| {
-        let bar = indicatif::ProgressBar::new(program.frames);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} running [{bar:40}] {pos}/{len} frames ({per_sec}, {eta} left)",
-            )
-            .expect("a valid template")
-            .progress_chars("=> "),
-        );
-        bar
-    });
+    let bar = crate::progress::Progress::new(
+        command.progress && program.frames >= 2_000,
+        program.frames,
+        "running",
+    );
     let mut progress = |done: u64, _total: u64| {
-        if let Some(bar) = &bar {
-            if done % 256 == 0 {
-                bar.set_position(done);
-            }
+        if done % 256 == 0 {
+            bar.set(done);
         }
     };
     let result = match command.frames_format {
@@ -326,8 +328,6 @@ fn write_frames<W: Write>(
             (d, sink.finish()?)
         }
     };
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
+    bar.finish();
     Ok(result)
 }

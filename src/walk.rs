@@ -1,6 +1,7 @@
 //! `skelsim walk`: the walk motor program on a figure, its frames, and optionally the player
 //! page and a trace picture like the paper's Figure 5 (docs/walking.md).
 
+use crate::files::{outputs_are_safe, roles, Role};
 use crate::play::{OpenBrowser, PlayCommand};
 use crate::render::{Mode, RenderCommand, Views};
 use crate::sim::{FramesFormat, RunCommand};
@@ -56,6 +57,17 @@ pub fn script(command: &WalkCommand, program: &str) -> String {
 }
 
 pub fn run(command: &WalkCommand, err: &mut dyn Write) -> i32 {
+    let inputs = crate::files::figure_files(&command.figure, command.coords.as_deref());
+    let mut outputs = vec![Role::new("-o", &command.output)];
+    if let Some(player) = &command.player {
+        outputs.push(Role::new("--player", player));
+    }
+    if let Some(trace) = &command.trace {
+        outputs.push(Role::new("--trace", trace));
+    }
+    if !outputs_are_safe(&roles(&inputs), &outputs, err) {
+        return crate::exit::USAGE_OR_IO;
+    }
     let program = command.program.clone().unwrap_or_else(|| {
         let name = command.figure.to_string_lossy();
         if name.contains("dragon") {

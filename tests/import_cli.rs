@@ -233,3 +233,38 @@ fn scale_multiplies_every_length() {
     let coords = std::fs::read_to_string(dir.path().join("sinusoidal.coords")).unwrap();
     assert!(words(&coords).contains("child1: 0 0.05 0;"), "{coords}");
 }
+
+/// `--name` names files inside `-o`: a path in it would write elsewhere.
+#[test]
+fn a_name_that_is_not_a_plain_file_name_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let bvh = Path::new(FIXTURES).join("clean-bvh-leg.bvh");
+    for name in ["../x", "a/b", "..", ".", "", ".hidden", "a\\b", "x\u{7}"] {
+        let output = skelsim()
+            .arg("import")
+            .arg(&bvh)
+            .arg("-o")
+            .arg(&out)
+            .args(["--name", name])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "--name {name:?}: {stderr}");
+        assert!(
+            stderr.contains("--name") && stderr.contains("help:"),
+            "{stderr}"
+        );
+    }
+    let written: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+    assert!(written.is_empty(), "nothing written anywhere: {written:?}");
+    skelsim()
+        .arg("import")
+        .arg(&bvh)
+        .arg("-o")
+        .arg(&out)
+        .args(["--name", "leg_2-b"])
+        .assert()
+        .success();
+    assert!(out.join("leg_2-b.skel").exists());
+}

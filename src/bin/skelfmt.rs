@@ -16,8 +16,9 @@ Options come from skelfmt.toml in the file's folder or the nearest folder above 
 then from the flags below.\n\nExit status: 0 done, 1 with --check or --diff when a file would change, 2 syntax errors or I/O problems."
 )]
 struct Cli {
-    /// Files or folders (searched recursively for .skel and .coords files); `-` reads standard
-    /// input and writes the result to standard output.
+    /// Files or folders (searched for .skel and .coords files as ripgrep searches: .gitignore
+    /// honoured, hidden files, target/ and node_modules/ skipped); `-` reads standard input and
+    /// writes the result to standard output.
     #[arg(required = true)]
     paths: Vec<PathBuf>,
     /// Write nothing; list the files that would change and exit 1 if any would.

@@ -27,7 +27,8 @@ enum Command {
     /// foo.coords beside it, if there is one, unless --coords names another.
     /// Exit status: 0 no errors, 1 errors, 2 usage or I/O problems.
     Check {
-        /// Skeleton files or folders (searched recursively for .skel files); `-` reads stdin.
+        /// Skeleton files or folders (searched for .skel files as ripgrep searches: .gitignore
+        /// honoured, hidden files, target/ and node_modules/ skipped); `-` reads stdin.
         paths: Vec<PathBuf>,
         /// The coordinate file to check the (single) skeleton against.
         #[arg(long, value_name = "FILE")]
@@ -104,7 +105,8 @@ enum Command {
         /// Which view, or all four.
         #[arg(long, default_value = "front")]
         view: ViewArg,
-        /// The picture's size in pixels.
+        /// The picture's size in pixels; with --sheet, each tile's size (a sheet is at most
+        /// 100 megapixels).
         #[arg(long, value_name = "WxH", default_value = "512x512", value_parser = parse_size)]
         size: (u32, u32),
         /// The frame to draw.

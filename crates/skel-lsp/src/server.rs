@@ -1122,32 +1122,17 @@ fn workspace_edit(snap: &Snapshot, edits: Vec<(skel_ide::Place, String)>) -> Wor
     }
 }
 
-/// Skeleton files under the workspace folders (at most a few thousand, for workspace symbols).
+/// Skeleton files under the workspace folders (at most a few thousand, for workspace
+/// symbols), by the one folder walker the command line uses (`.gitignore` honoured, loops
+/// not walked; docs/files.md).
 fn skeletons_under(roots: &[std::path::PathBuf]) -> Vec<Uri> {
-    let mut out = Vec::new();
-    let mut stack: Vec<std::path::PathBuf> = roots.to_vec();
-    while let Some(dir) = stack.pop() {
-        let Ok(entries) = std::fs::read_dir(&dir) else {
-            continue;
-        };
-        for entry in entries.flatten() {
-            let path = entry.path();
-            let name = entry.file_name();
-            if name.to_string_lossy().starts_with('.') || name == "target" || name == "node_modules"
-            {
-                continue;
-            }
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "skel") {
-                if let Some(uri) = Uri::from_file_path(&path) {
-                    out.push(uri);
-                }
-            }
-            if out.len() >= 2000 {
-                return out;
-            }
-        }
+    skel_files::Search {
+        extensions: &["skel"],
+        max_files: 2000,
     }
-    out
+    .run(roots)
+    .files
+    .iter()
+    .filter_map(Uri::from_file_path)
+    .collect()
 }

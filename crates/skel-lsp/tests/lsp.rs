@@ -1289,3 +1289,30 @@ async fn an_untitled_document_is_a_skeleton() {
         .unwrap()
         .contains("attached to `hip`"));
 }
+
+/// Workspace symbols come from the command line's folder walker (docs/files.md): what
+/// `.gitignore` ignores, hidden folders, `target/` and `node_modules/` are not searched,
+/// and a link back up the tree is not walked again.
+#[tokio::test(flavor = "multi_thread")]
+async fn workspace_symbols_skip_what_the_folder_walker_skips() {
+    let fig = Figure::new("leg", LEG, Some(LEG_COORDS));
+    let root = fig.dir.path();
+    std::fs::create_dir(root.join(".git")).unwrap();
+    fig.add(".gitignore", "ignored/\n");
+    for dir in ["ignored", "target", "node_modules", ".hidden", "more"] {
+        std::fs::create_dir(root.join(dir)).unwrap();
+        fig.add(&format!("{dir}/x.skel"), "begin body (neck head) end\n");
+    }
+    std::os::unix::fs::symlink("..", root.join("more/loop")).unwrap();
+    let mut s = Server::new();
+    s.initialize(&[], Some(root)).await;
+    let got = s.ok("workspace/symbol", json!({"query": "neck"})).await;
+    let found: Vec<&str> = got
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["location"]["uri"].as_str().unwrap())
+        .collect();
+    assert_eq!(found.len(), 1, "only more/x.skel, once: {found:?}");
+    assert!(found[0].ends_with("/more/x.skel"), "{found:?}");
+}

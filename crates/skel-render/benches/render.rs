@@ -63,12 +63,12 @@ fn bench(c: &mut Criterion) {
                 raster::par_map(
                     n,
                     |i| skel_render::svg::to_svg(&renderer.frame(i), "bench").len(),
-                    &|_| {},
+                    &mut |_| {},
                 )
             })
         });
         group.bench_function(BenchmarkId::new("png_all_cores", name), |b| {
-            b.iter(|| raster::par_map(n, |i| raster::png(&renderer.frame(i)).len(), &|_| {}))
+            b.iter(|| raster::par_map(n, |i| raster::png(&renderer.frame(i)).len(), &mut |_| {}))
         });
     }
     group.finish();

@@ -91,7 +91,13 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("render_png_all_cores", |b| {
         let renderer = Renderer::new(&frames, &layout, &style);
-        b.iter(|| raster::par_map(88, |i| raster::png(&renderer.frame(i + 1)).len(), &|_| {}))
+        b.iter(|| {
+            raster::par_map(
+                88,
+                |i| raster::png(&renderer.frame(i + 1)).len(),
+                &mut |_| {},
+            )
+        })
     });
     group.throughput(Throughput::Elements(1));
     group.bench_function("trace_png", |b| {

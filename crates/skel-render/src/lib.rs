@@ -17,4 +17,6 @@ pub mod scene;
 pub mod svg;
 
 pub use camera::{Bounds, Camera, View};
-pub use scene::{render_frame, render_parts, render_trace, Layout, Picture, Prim, Rgba, Style};
+pub use scene::{
+    render_frame, render_parts, render_trace, Cell, Layout, Picture, Prim, Rgba, Style,
+};

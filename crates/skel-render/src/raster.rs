@@ -1,8 +1,8 @@
 //! Pictures as anti-aliased raster images (tiny-skia): PNG frames, animated GIF and APNG,
 //! and contact sheets. Frames of a sequence render in parallel, one thread per core.
 
-use crate::scene::{Anchor, Picture, Prim, Rgba};
-use tiny_skia::{FillRule, LineCap, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
+use crate::scene::{Anchor, Cell, Picture, Prim, Rgba};
+use tiny_skia::{FillRule, LineCap, Mask, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
 fn paint(color: Rgba) -> Paint<'static> {
     let mut paint = Paint::default();
@@ -27,7 +27,10 @@ pub fn rasterize(picture: &Picture) -> Pixmap {
         bg.b,
         (bg.a * 255.0).round() as u8,
     ));
+    let mut clips = Clips::default();
+    let mut clip: Option<usize> = None;
     for prim in &picture.prims {
+        let mask = clip.map(|i| &clips.masks[i].1);
         match prim {
             Prim::Line { a, b, width, color } => {
                 let mut path = PathBuilder::new();
@@ -39,7 +42,7 @@ pub fn rasterize(picture: &Picture) -> Pixmap {
                         line_cap: LineCap::Round,
                         ..Stroke::default()
                     };
-                    pixmap.stroke_path(&path, &paint(*color), &stroke, Transform::identity(), None);
+                    pixmap.stroke_path(&path, &paint(*color), &stroke, Transform::identity(), mask);
                 }
             }
             Prim::Dot {
@@ -57,7 +60,7 @@ pub fn rasterize(picture: &Picture) -> Pixmap {
                         &paint(*color),
                         FillRule::Winding,
                         Transform::identity(),
-                        None,
+                        mask,
                     );
                 }
             }
@@ -67,14 +70,47 @@ pub fn rasterize(picture: &Picture) -> Pixmap {
                 size,
                 color,
                 anchor,
-            } => draw_text(&mut pixmap, at.x, at.y, text, *size, *color, *anchor),
+            } => draw_text(&mut pixmap, at.x, at.y, text, *size, *color, *anchor, mask),
+            Prim::Clip(cell) => clip = clips.index(*cell, pixmap.width(), pixmap.height()),
         }
     }
     pixmap
 }
 
+/// The masks of a picture's clips, each made once: a picture has a few (four views).
+#[derive(Default)]
+struct Clips {
+    masks: Vec<(Cell, Mask)>,
+}
+
+impl Clips {
+    /// The index of `cell`'s mask, made if new; `None` (no clip) if it cannot be made.
+    fn index(&mut self, cell: Cell, width: u32, height: u32) -> Option<usize> {
+        if let Some(i) = self.masks.iter().position(|(c, _)| *c == cell) {
+            return Some(i);
+        }
+        let mut mask = Mask::new(width, height)?;
+        let rect = Rect::from_xywh(
+            cell.origin.x as f32,
+            cell.origin.y as f32,
+            cell.width as f32,
+            cell.height as f32,
+        )?;
+        // Not anti-aliased: a pixel is in the cell or not, so neighbours never share one.
+        mask.fill_path(
+            &PathBuilder::from_rect(rect),
+            FillRule::Winding,
+            false,
+            Transform::identity(),
+        );
+        self.masks.push((cell, mask));
+        Some(self.masks.len() - 1)
+    }
+}
+
 /// Text in the 8×8 public-domain bitmap font (`font8x8`), scaled to `size` pixels: no font
 /// files to find at run time, the same on every machine.
+#[allow(clippy::too_many_arguments)]
 fn draw_text(
     pixmap: &mut Pixmap,
     x: f64,
@@ -83,6 +119,7 @@ fn draw_text(
     size: f64,
     color: Rgba,
     anchor: Anchor,
+    mask: Option<&Mask>,
 ) {
     use font8x8::UnicodeFonts;
     let cell = (size / 8.0).max(0.5);
@@ -119,7 +156,7 @@ fn draw_text(
             &paint,
             FillRule::Winding,
             Transform::identity(),
-            None,
+            mask,
         );
     }
 }
@@ -141,36 +178,56 @@ pub fn rgba(pixmap: &Pixmap) -> Vec<u8> {
     out
 }
 
-/// Computes `make(0..count)` on every core, in order. `progress` is called from the threads
-/// as each item finishes, with the number finished so far.
-pub fn par_map<T, F>(count: usize, make: F, progress: &(dyn Fn(usize) + Sync)) -> Vec<T>
+/// Computes `make(0..count)` on every core, in order. `progress` hears the number of items
+/// finished so far while the workers run, and is called only on the calling thread, never
+/// from a worker: a progress bar it draws may write to a terminal whose lock the caller
+/// holds (a worker blocked on that lock, while the caller waits for the worker, would hang
+/// for ever).
+pub fn par_map<T, F>(count: usize, make: F, progress: &mut dyn FnMut(usize)) -> Vec<T>
 where
     T: Send,
     F: Fn(usize) -> T + Sync,
 {
+    use std::sync::atomic::{AtomicUsize, Ordering};
     let threads = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .min(count.max(1));
-    let done = std::sync::atomic::AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
     let mut out: Vec<Option<T>> = (0..count).map(|_| None).collect();
     std::thread::scope(|scope| {
+        let caller = std::thread::current();
         // Item i goes to thread i % threads: equal shares without a queue.
         let shares: Vec<_> = (0..threads)
             .map(|t| {
-                let (make, done) = (&make, &done);
+                let (make, done, caller) = (&make, &done, caller.clone());
                 scope.spawn(move || {
-                    (t..count)
+                    let share: Vec<_> = (t..count)
                         .step_by(threads)
                         .map(|i| {
                             let item = make(i);
-                            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                            progress(n);
+                            done.fetch_add(1, Ordering::Relaxed);
+                            caller.unpark();
                             (i, item)
                         })
-                        .collect::<Vec<_>>()
+                        .collect();
+                    caller.unpark();
+                    share
                 })
             })
             .collect();
+        let mut reported = 0;
+        loop {
+            let finished = shares.iter().all(|s| s.is_finished());
+            let n = done.load(Ordering::Relaxed);
+            if n != reported {
+                progress(n);
+                reported = n;
+            }
+            if finished {
+                break;
+            }
+            std::thread::park_timeout(std::time::Duration::from_millis(50));
+        }
         for share in shares {
             for (i, item) in share.join().expect("a render thread panicked") {
                 out[i] = Some(item);
@@ -183,7 +240,7 @@ where
 }
 
 /// Renders pictures on every core, in order.
-pub fn rasterize_all<F>(count: usize, make: F, progress: &(dyn Fn(usize) + Sync)) -> Vec<Pixmap>
+pub fn rasterize_all<F>(count: usize, make: F, progress: &mut dyn FnMut(usize)) -> Vec<Pixmap>
 where
     F: Fn(usize) -> Picture + Sync,
 {
@@ -245,13 +302,17 @@ pub fn apng(frames: &[Pixmap], fps: f64) -> Result<Vec<u8>, String> {
     Ok(out)
 }
 
-/// Tiles pictures into a grid `columns` wide, each cell captioned with its frame number.
+/// The height of a contact sheet's caption above each tile, in pixels.
+pub const SHEET_CAPTION: u32 = 16;
+
+/// Tiles pictures into a grid `columns` wide (fewer, if there are fewer tiles), each cell
+/// captioned with its frame number.
 pub fn contact_sheet(tiles: &[(usize, Pixmap)], columns: usize, background: Rgba) -> Pixmap {
-    let columns = columns.max(1);
+    let columns = columns.clamp(1, tiles.len().max(1));
     let (tw, th) = tiles
         .first()
         .map_or((1, 1), |(_, p)| (p.width(), p.height()));
-    let caption = 16u32;
+    let caption = SHEET_CAPTION;
     let rows = tiles.len().div_ceil(columns).max(1);
     let mut sheet =
         Pixmap::new(tw * columns as u32, (th + caption) * rows as u32).expect("a non-zero size");
@@ -280,6 +341,7 @@ pub fn contact_sheet(tiles: &[(usize, Pixmap)], columns: usize, background: Rgba
             10.0,
             Rgba::rgb(60, 60, 60),
             Anchor::Start,
+            None,
         );
     }
     sheet

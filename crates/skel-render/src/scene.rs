@@ -63,6 +63,18 @@ pub enum Prim {
         color: Rgba,
         anchor: Anchor,
     },
+    /// From here to the next `Clip` (or the end of the list), draw only inside this
+    /// rectangle: a cell of a layout that does not fill the picture (the four views) clips
+    /// to itself, so no view draws into its neighbours.
+    Clip(Cell),
+}
+
+/// A rectangle of a picture, in pixels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cell {
+    pub origin: DVec2,
+    pub width: f64,
+    pub height: f64,
 }
 
 /// What to draw: primitives in painting order on a background.
@@ -127,6 +139,19 @@ impl Layout {
             height,
             cells: vec![(view, DVec2::ZERO, f64::from(width), f64::from(height))],
         }
+    }
+
+    /// The clip to draw `cell` in: none for a cell that is the whole picture.
+    pub fn clip(&self, cell: &(View, DVec2, f64, f64)) -> Option<Prim> {
+        let (_, origin, width, height) = *cell;
+        let whole = origin == DVec2::ZERO
+            && width >= f64::from(self.width)
+            && height >= f64::from(self.height);
+        (!whole).then_some(Prim::Clip(Cell {
+            origin,
+            width,
+            height,
+        }))
     }
 
     /// The paper's Figure 7: front and side above, top and perspective below.
@@ -224,6 +249,7 @@ impl<'a> Renderer<'a> {
         let ground = ground_height(frames);
         let mut shared = blank(layout, style);
         for (cell, cam) in layout.cells.iter().zip(&cams) {
+            shared.prims.extend(layout.clip(cell));
             decorate(&mut shared, cell, cam, bounds, ground, layout, style);
         }
         Renderer {
@@ -260,7 +286,8 @@ impl<'a> Renderer<'a> {
     }
 
     fn pose_into(&self, prims: &mut Vec<Prim>, index: usize) {
-        for cam in &self.cams {
+        for (cell, cam) in self.layout.cells.iter().zip(&self.cams) {
+            prims.extend(self.layout.clip(cell));
             draw_pose(
                 prims,
                 cam,
@@ -289,7 +316,8 @@ impl<'a> Renderer<'a> {
             joint_radius: style.joint_radius * 0.5,
             ..style.clone()
         };
-        for cam in &self.cams {
+        for (cell, cam) in self.layout.cells.iter().zip(&self.cams) {
+            picture.prims.extend(self.layout.clip(cell));
             for (k, &f) in shown.iter().enumerate() {
                 let age = if shown.len() > 1 {
                     k as f64 / (shown.len() - 1) as f64

@@ -1,7 +1,7 @@
 //! Pictures as SVG: a still picture, and an animated SVG that plays a sequence in any
 //! browser (SMIL, discrete visibility per frame, looping).
 
-use crate::scene::{Anchor, Picture, Prim};
+use crate::scene::{Anchor, Cell, Picture, Prim};
 use skel_diagnostics::decimal;
 use std::fmt::Write;
 
@@ -25,9 +25,20 @@ fn opacity(a: f64) -> String {
     }
 }
 
-fn prims(out: &mut String, prims: &[Prim]) {
+/// Writes primitives; a `Clip` opens a group clipped to its cell (closing the one before),
+/// and the list's end closes it.
+fn prims(out: &mut String, prims: &[Prim], clips: &[Cell]) {
+    let mut open = false;
     for prim in prims {
         let _ = match prim {
+            Prim::Clip(cell) => {
+                if open {
+                    out.push_str("</g>\n");
+                }
+                open = true;
+                let id = clips.iter().position(|c| c == cell).unwrap_or(0);
+                writeln!(out, "<g clip-path=\"url(#cell{id})\">")
+            }
             Prim::Line { a, b, width, color } => writeln!(
                 out,
                 "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"{}\"{}/>",
@@ -75,6 +86,41 @@ fn prims(out: &mut String, prims: &[Prim]) {
             ),
         };
     }
+    if open {
+        out.push_str("</g>\n");
+    }
+}
+
+/// Every cell clipped to, once each, in order of first use.
+fn clips_of<'a>(lists: impl IntoIterator<Item = &'a [Prim]>) -> Vec<Cell> {
+    let mut clips: Vec<Cell> = Vec::new();
+    for prim in lists.into_iter().flatten() {
+        if let Prim::Clip(cell) = prim {
+            if !clips.contains(cell) {
+                clips.push(*cell);
+            }
+        }
+    }
+    clips
+}
+
+/// The clip paths the picture's groups refer to.
+fn clip_paths(out: &mut String, clips: &[Cell]) {
+    if clips.is_empty() {
+        return;
+    }
+    out.push_str("<defs>\n");
+    for (id, cell) in clips.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "<clipPath id=\"cell{id}\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath>",
+            n(cell.origin.x),
+            n(cell.origin.y),
+            n(cell.width),
+            n(cell.height)
+        );
+    }
+    out.push_str("</defs>\n");
 }
 
 fn header(out: &mut String, picture: &Picture, title: &str) {
@@ -96,7 +142,9 @@ fn header(out: &mut String, picture: &Picture, title: &str) {
 pub fn to_svg(picture: &Picture, title: &str) -> String {
     let mut out = String::new();
     header(&mut out, picture, title);
-    prims(&mut out, &picture.prims);
+    let clips = clips_of([picture.prims.as_slice()]);
+    clip_paths(&mut out, &clips);
+    prims(&mut out, &picture.prims, &clips);
     out.push_str("</svg>\n");
     out
 }
@@ -106,7 +154,10 @@ pub fn to_svg(picture: &Picture, title: &str) -> String {
 pub fn to_animated_svg(shared: &Picture, frames: &[Vec<Prim>], fps: f64, title: &str) -> String {
     let mut out = String::new();
     header(&mut out, shared, title);
-    prims(&mut out, &shared.prims);
+    let clips =
+        clips_of(std::iter::once(shared.prims.as_slice()).chain(frames.iter().map(Vec::as_slice)));
+    clip_paths(&mut out, &clips);
+    prims(&mut out, &shared.prims, &clips);
     let count = frames.len().max(1);
     let total = count as f64 / fps;
     for (i, frame) in frames.iter().enumerate() {
@@ -135,7 +186,7 @@ pub fn to_animated_svg(shared: &Picture, frames: &[Vec<Prim>], fps: f64, title: 
             if i == 0 { "visible" } else { "hidden" },
             decimal(total, 6)
         );
-        prims(&mut out, frame);
+        prims(&mut out, frame, &clips);
         out.push_str("</g>\n");
     }
     out.push_str("</svg>\n");

@@ -168,7 +168,7 @@ fn gif_and_apng_have_every_frame() {
     let pixmaps = raster::rasterize_all(
         frames.frames.len(),
         |i| render_frame(&frames, i, &layout, &Style::default()),
-        &|_| {},
+        &mut |_| {},
     );
     assert_eq!(pixmaps.len(), 7);
     let gif = raster::gif(&pixmaps, 12.0).unwrap();
@@ -200,7 +200,7 @@ fn frames_render_the_same_in_parallel_as_one_by_one() {
     let parallel = raster::rasterize_all(
         frames.frames.len(),
         |i| render_frame(&frames, i, &layout, &Style::default()),
-        &|_| {},
+        &mut |_| {},
     );
     for (i, p) in parallel.iter().enumerate() {
         assert_eq!(
