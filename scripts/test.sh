@@ -1,12 +1,34 @@
 #!/usr/bin/env bash
-# The whole test suite: every Rust test, then the editor integrations (the VS Code extension's
-# grammar, client and end-to-end tests against the real skel-lsp, the Neovim recipe, the Helix
-# configuration). It installs what those need (npm packages; Neovim from apt) itself.
+# The whole test suite (CONTRIBUTING.md says how to run each part on its own):
+# 1. the habits: formatting, clippy's lints (the workspace's [workspace.lints] included) on
+#    every target, and the API docs with rustdoc's warnings as errors;
+# 2. every Rust test (`cargo test --workspace`, tests/tidy.rs among them);
+# 3. the editor integrations (the VS Code extension's grammar, client and end-to-end tests
+#    against the real skel-lsp, the Neovim recipe, the Helix configuration), the player in
+#    headless Chromium and the Khronos glTF validator on the exporter's files.
+# It installs what those need (npm packages; Neovim and Chromium from apt) itself.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # The property tests run from their fixed seed (skel_testkit::property_config, docs/testing.md);
 # the variables scripts/soak.sh sets to explore would make this another run each time.
 unset PROPTEST_RNG_SEED PROPTEST_CASES
+
+step() { printf '\n== %s\n' "$*"; }
+
+for tool in fmt clippy; do
+  if ! cargo "$tool" --version >/dev/null 2>&1; then
+    echo "cargo $tool is missing: install it with the toolchain (rustup component add ${tool/fmt/rustfmt})" >&2
+    exit 1
+  fi
+done
+
+step "formatting (cargo fmt --check)"
+cargo fmt --all -- --check
+step "lints (cargo clippy, warnings are errors)"
+cargo clippy --workspace --all-targets -- -D warnings
+step "API docs (cargo doc, warnings are errors)"
+RUSTDOCFLAGS=-Dwarnings cargo doc --workspace --no-deps
+step "tests (cargo test)"
 cargo test --workspace
 bash scripts/test-editors.sh
 bash scripts/test-player.sh

@@ -1,6 +1,12 @@
 //! The command-line programs' shared code: finding files, reading them into a
-//! [`SourceMap`](skel_report::SourceMap), and the `check`, `run` and `repl` commands. The binaries in
-//! `src/bin/` are thin wrappers around it.
+//! [`SourceMap`](skel_report::SourceMap), writing them atomically, and `skelsim`'s
+//! subcommands (`check`, `run`, `repl`, `walk`, `render`, `play`, `import`, `export`) and
+//! `skelfmt`, a module each. The binaries in `src/bin/` are thin wrappers around it.
+//!
+//! This is the one layer that speaks to a terminal: the libraries in `crates/` return data
+//! and diagnostics and never print or exit (the workspace's lints deny it there), and the
+//! programs decide what reaches standard output and error, and with which exit status.
+#![allow(clippy::print_stdout, clippy::print_stderr, clippy::exit)]
 
 pub mod check;
 pub mod export;

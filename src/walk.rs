@@ -14,7 +14,8 @@ pub struct WalkCommand {
     pub figure: PathBuf,
     pub coords: Option<PathBuf>,
     pub output: PathBuf,
-    /// `walk` (a biped) or `tripod` (six legs); `None` picks by the figure's joint names.
+    /// `walk` (a biped) or `tripod` (six legs); `None` picks `tripod` when the figure's name
+    /// or path has `dragon` in it (the bundled six-legged figure), `walk` for any other.
     pub program: Option<String>,
     pub steps: u32,
     pub stride: Option<f64>,

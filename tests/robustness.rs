@@ -7,6 +7,9 @@
 //! and `crates/skel-model/tests/robustness.rs` (proptest); this file uses a small seeded
 //! generator instead, as the root package does not depend on proptest.
 
+// It reports what it measured on stderr (`--nocapture`); the print lints are for libraries.
+#![allow(clippy::print_stderr)]
+
 use assert_cmd::Command;
 use skel::check::check_texts;
 use skel_diagnostics::Diagnostic;
@@ -399,7 +402,11 @@ fn deep_broken_files_render() {
         "limbs in compounds, never closed",
         limbs_in_compounds(false),
     );
-    assert_eq!(o.checked.diagnostics.len(), 11);
+    // One per unclosed construct up to the limit, and one that sums up the rest.
+    assert_eq!(
+        o.checked.diagnostics.len(),
+        skel_syntax::UNCLOSED_REPORTED + 1
+    );
     // The innermost `begin` is reported on its line, the last but one of the file.
     let first = &o.json["diagnostics"][0];
     assert_eq!(first["code"], "E0012");

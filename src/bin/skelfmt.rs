@@ -1,5 +1,8 @@
 //! `skelfmt`: the canonical formatter of skeleton (`.skel`) and coordinate (`.coords`) files.
 
+// A program: it prints and exits with a status (the libraries may not; Cargo.toml's lints).
+#![allow(clippy::print_stdout, clippy::print_stderr, clippy::exit)]
+
 use clap::Parser;
 use skel::fmt::{FmtOptions, Mode, Overrides};
 use skel_report::Format;

@@ -1,4 +1,8 @@
-//! `skelsim`: the skeleton animation system's command line: `check`, `run`, `repl`.
+//! `skelsim`: the skeleton animation system's command line: `check`, `run`, `repl`, `walk`,
+//! `render`, `play`, `import` and `export`.
+
+// A program: it prints and exits with a status (the libraries may not; Cargo.toml's lints).
+#![allow(clippy::print_stdout, clippy::print_stderr, clippy::exit)]
 
 use clap::{Parser, Subcommand, ValueEnum};
 use skel::check::{CheckOptions, TreeKind};
@@ -400,6 +404,8 @@ enum TreeArg {
     Binary,
 }
 
+// The variants' docs are clap's help text, where `[code]` is literal, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Clone, Copy, ValueEnum)]
 enum MessageFormat {
     /// Rich, rustc-style reports with source snippets.

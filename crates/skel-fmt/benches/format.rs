@@ -15,6 +15,9 @@
 //! The requirement: at least 20 MB/s, aiming at 100 MB/s. Sample counts are small (10) so the
 //! run takes a minute or two.
 
+// A benchmark reports what it measures on stderr; the print lints are for libraries.
+#![allow(clippy::print_stderr)]
+
 use criterion::{
     criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,
 };

@@ -1,3 +1,5 @@
+// A program of its own: it reports on stdout and stderr; the print lints are for libraries.
+#![allow(clippy::print_stdout, clippy::print_stderr)]
 fn main() {
     let path = std::env::args().nth(1).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();

@@ -2,6 +2,9 @@
 //! JOINTS [SEED] [DIR]` writes `DIR/gen.skel`, `gen.coords`, `gen.bvh` and `gen.json` (DIR
 //! defaults to the current directory) and prints the figure's shape.
 
+// A program of its own: it reports on stdout and stderr; the print lints are for libraries.
+#![allow(clippy::print_stdout)]
+
 fn main() {
     let mut args = std::env::args().skip(1);
     let joints: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(1000);

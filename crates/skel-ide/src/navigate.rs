@@ -102,10 +102,14 @@ pub(crate) fn joint_markdown(figure: &skel_model::Figure, name: &str) -> String 
         }
         None => match figure.unplaced.iter().find(|u| u.name == name) {
             Some(u) => {
+                let axes = match u.axes.len() {
+                    0 => "no axes".to_string(),
+                    1 => "1 axis".to_string(),
+                    n => format!("{n} axes"),
+                };
                 let _ = writeln!(
                     md,
-                    "\ndeclared with {} axes but never placed in the description",
-                    u.axes.len()
+                    "\ndeclared with {axes} but never placed in the description"
                 );
             }
             None => {

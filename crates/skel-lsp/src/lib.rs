@@ -1,7 +1,7 @@
 //! `skel-lsp`, the skel language server, on tower-lsp-server and tokio, over stdio.
 //!
-//! Why tower-lsp-server: the design card names tower-lsp, whose upstream has been quiet since
-//! early 2024; `tower-lsp-server` is its maintained continuation (same API, current LSP 3.17
+//! Why tower-lsp-server and not tower-lsp, the usual choice: tower-lsp's upstream has been
+//! quiet since early 2024; `tower-lsp-server` is its maintained continuation (same API, current LSP 3.17
 //! types in `ls-types`, no `async-trait`), so it gets protocol fixes we would otherwise carry
 //! ourselves. See docs/lsp.md.
 //!
@@ -21,19 +21,13 @@ pub use server::Backend;
 pub use transport::{serve, Ended};
 
 /// Serves the protocol on standard input and output until `exit` or the end of the input, and
-/// returns the process's exit status ([`Ended::code`]).
-pub fn run_stdio() -> i32 {
-    let runtime = match tokio::runtime::Builder::new_multi_thread()
+/// returns the process's exit status ([`Ended::code`]). Fails only if the async runtime cannot
+/// start (the program reports it and exits with status 2).
+pub fn run_stdio() -> std::io::Result<i32> {
+    let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
-        .build()
-    {
-        Ok(rt) => rt,
-        Err(e) => {
-            eprintln!("skel-lsp: cannot start the runtime: {e}");
-            std::process::exit(2);
-        }
-    };
-    runtime
+        .build()?;
+    Ok(runtime
         .block_on(serve(tokio::io::stdin(), tokio::io::stdout()))
-        .code()
+        .code())
 }

@@ -6,7 +6,7 @@
 //!   each notification before it reads the next message, so a request sees every change sent
 //!   before it;
 //! - all work that depends on the size of a document (analysis, formatting, every feature)
-//!   runs on the blocking pool via [`compute`], never on the message loop, and a panic there
+//!   runs on the blocking pool via `compute`, never on the message loop, and a panic there
 //!   becomes an error response instead of a dead server;
 //! - diagnostics are debounced and dropped when stale ([`crate::scheduler`]).
 

@@ -531,7 +531,7 @@ async fn hover_tells_axes_ranges_parent_dependents_coordinates_and_length() {
     assert!(h["contents"]["value"]
         .as_str()
         .unwrap()
-        .contains("declared with 1 axes but never placed"));
+        .contains("declared with 1 axis but never placed"));
 }
 
 // --- navigation -----------------------------------------------------------------------------

@@ -2,6 +2,9 @@
 //! malformed and out-of-place requests. It must never crash or hang, its view of a document
 //! must be the text the client has, and it must keep answering.
 
+// It reports what it measured on stderr (`--nocapture`); the print lints are for libraries.
+#![allow(clippy::print_stderr)]
+
 mod common;
 
 use common::*;

@@ -22,6 +22,9 @@
 //!
 //! Sample counts are small so that the whole run takes a few minutes on two cores.
 
+// A benchmark reports what it measures on stderr; the print lints are for libraries.
+#![allow(clippy::print_stderr)]
+
 use criterion::{
     criterion_group, criterion_main, BenchmarkGroup, BenchmarkId, Criterion, SamplingMode,
     Throughput,

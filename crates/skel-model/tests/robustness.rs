@@ -6,6 +6,9 @@
 //! Rendering the same inputs (skel-report) is tested in the root package's
 //! `tests/robustness.rs`: skel-model does not depend on skel-report.
 
+// It reports what it measured on stderr (`--nocapture`); the print lints are for libraries.
+#![allow(clippy::print_stderr)]
+
 use proptest::prelude::*;
 use skel_diagnostics::{Code, Diagnostic, FileId, Span};
 use skel_model::display::{binary_tree, joint_tree};

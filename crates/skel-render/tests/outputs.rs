@@ -2,10 +2,11 @@
 //! decodes at the right size, the GIF and APNG have the right frame counts; and a golden-image
 //! test compares a rendered frame with a stored one, within a tolerance.
 
+use glam::{DVec2, DVec3};
 use skel_diagnostics::FileId;
 use skel_frames::Frames;
 use skel_render::raster;
-use skel_render::scene::{render_parts, segments, Layout};
+use skel_render::scene::{cameras, render_parts, segments, Layout};
 use skel_render::{render_frame, render_trace, Style, View};
 use skel_sim::{check_moves, run_program, Pose, Processor, RunOptions, ScriptOptions};
 
@@ -141,24 +142,59 @@ fn an_animated_svg_has_a_group_per_frame_that_loops() {
 #[test]
 fn a_png_decodes_at_its_size_and_shows_the_figure() {
     let frames = frames("frame\n");
-    let picture = render_frame(
-        &frames,
-        0,
-        &Layout::single(View::Front, 320, 240),
-        &Style::default(),
-    );
+    let layout = Layout::single(View::Front, 320, 240);
+    let picture = render_frame(&frames, 0, &layout, &Style::default());
     let bytes = raster::png(&picture);
     let decoder = png::Decoder::new(std::io::Cursor::new(&bytes));
     let mut reader = decoder.read_info().expect("a PNG");
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut buf).unwrap();
     assert_eq!((info.width, info.height), (320, 240));
-    // The figure is drawn: dark bone pixels exist (the background is near white).
-    let dark = buf
-        .chunks(info.line_size / info.width as usize)
-        .filter(|px| px[0] < 100 && px[1] < 100)
-        .count();
-    assert!(dark > 300, "only {dark} dark pixels");
+    // The figure is drawn where the camera puts it. Its bones are the only dark pixels (the
+    // background is near white, the ground grey, the joints orange): a dark pixel at the
+    // middle of every segment, and none farther from a segment than the line is wide.
+    let camera = &cameras(&layout, &frames)[0];
+    let at = |j: usize| {
+        camera
+            .project(DVec3::from_array(frames.frames[0].positions[j]))
+            .0
+    };
+    let segs: Vec<(DVec2, DVec2)> = segments(&frames)
+        .iter()
+        .map(|&(a, b)| (at(a), at(b)))
+        .collect();
+    let bytes_per_pixel = info.line_size / info.width as usize;
+    let dark: Vec<DVec2> = buf
+        .chunks(bytes_per_pixel)
+        .enumerate()
+        .filter(|(_, px)| px[0] < 100 && px[1] < 100)
+        .map(|(i, _)| {
+            let (x, y) = (i % info.width as usize, i / info.width as usize);
+            DVec2::new(x as f64 + 0.5, y as f64 + 0.5)
+        })
+        .collect();
+    let distance = |p: DVec2, (a, b): (DVec2, DVec2)| {
+        let t = ((p - a).dot(b - a) / (b - a).length_squared().max(1e-12)).clamp(0.0, 1.0);
+        p.distance(a + (b - a) * t)
+    };
+    let width = Style::default().line_width;
+    for &(a, b) in &segs {
+        let middle = (a + b) / 2.0;
+        assert!(
+            dark.iter().any(|&p| p.distance(middle) <= width),
+            "no bone drawn at the middle {middle} of the segment {a}..{b}"
+        );
+    }
+    for &p in &dark {
+        let nearest = segs
+            .iter()
+            .map(|&s| distance(p, s))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest <= width,
+            "a dark pixel at {p}, {nearest:.1} px from every segment"
+        );
+    }
 }
 
 #[test]

@@ -1,8 +1,9 @@
-//! Rendering skel's diagnostics. Each of the design card's two reporting crates has one job:
+//! Rendering skel's diagnostics, with two reporting crates that have one job each:
 //!
-//! - **codespan-reporting** is the file database: [`SourceMap`] wraps its `SimpleFiles`,
-//!   which maps byte offsets to lines and columns for every format, and its `Short` display
-//!   style renders `--message-format short` (`file:line:col: severity[code]: message`).
+//! - **codespan-reporting** is the file database: [`SourceMap`] implements its [`Files`]
+//!   trait (byte offsets to lines and columns for every format, with a column index of its
+//!   own that stays O(1) on long lines), and its `Short` display style renders
+//!   `--message-format short` (`file:line:col: severity[code]: message`).
 //! - **ariadne** renders the rich, rustc-style report for people (`--message-format human`),
 //!   with colour when the terminal has it.
 //! - JSON (`--message-format json`) is serde's, with the same positions.

@@ -767,7 +767,7 @@ impl Processor {
     /// Removes rounding drift, so that segments keep their lengths and axes stay orthonormal
     /// however long the figure moves: renormalises every frame and rebuilds each position
     /// from its parent's along the segment's constant offset in the parent's axes (children
-    /// of the top node keep theirs: that link is not a bone). Every [`REPAIR_EVERY`]
+    /// of the top node keep theirs: that link is not a bone). Every `REPAIR_EVERY`
     /// requests; the correction is of the order of rounding, far below any tolerance.
     pub fn repair(&mut self) {
         self.since_repair = 0;

@@ -2,6 +2,9 @@
 //! length and every joint's axes stay orthonormal, to 1e-9 relative, and no joint has left
 //! its ranges.
 
+// It reports what it measured on stderr (`--nocapture`); the print lints are for libraries.
+#![allow(clippy::print_stderr)]
+
 mod common;
 
 use common::*;

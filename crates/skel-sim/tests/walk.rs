@@ -2,6 +2,9 @@
 //! the ground, the figure gets where it was sent, the pelvis bobs twice a stride, every joint
 //! keeps its ranges, and the dragon always stands on three feet.
 
+// It reports what it measured on stderr (`--nocapture`); the print lints are for libraries.
+#![allow(clippy::print_stderr)]
+
 mod common;
 
 use common::*;
@@ -148,9 +151,9 @@ fn bob(frames: &[Pose], foot: usize, ground: f64, joint: usize) -> (f64, f64) {
     (cycle, dominant_period(&heights))
 }
 
-/// The criteria of a straight walk: slip under 1% of the stride, nothing below
-/// `-tolerance`, progress within 5% of steps × stride, the height's period half the cycle,
-/// no joint out of range.
+/// The criteria of a natural straight walk (docs/walking.md): slip under 1% of the stride,
+/// nothing below `-tolerance`, progress within 5% of steps × stride, the height's period
+/// half the cycle, no joint out of range.
 fn check_criteria(
     label: &str,
     frames: usize,
@@ -252,7 +255,7 @@ const DRAGON_ANKLES: &[&str] = &[
     "l_fwrist", "r_fwrist", "l_mwrist", "r_mwrist", "l_hankle", "r_hankle",
 ];
 
-/// The criteria for the dragon, from the frames of `script`.
+/// The criteria of the dragon's tripod gait (docs/walking.md), from the frames of `script`.
 fn check_tripod(script: &str) {
     let (sim, frames) = run(dragon(), script);
     let stride = planned_stride(&dragon(), script);

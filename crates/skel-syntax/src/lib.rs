@@ -176,8 +176,9 @@ pub(crate) fn stopped_early(file: FileId, at: usize) -> Diagnostic {
     .with_help("fix the errors above and check again")
 }
 
-/// How many unclosed openers get a diagnostic each before the rest are summarised.
-const UNCLOSED_REPORTED: usize = 10;
+/// How many unclosed openers get a diagnostic each before the rest are summarised (in one
+/// more diagnostic).
+pub const UNCLOSED_REPORTED: usize = 10;
 
 /// One diagnostic per `begin` or `(` still open at the end of the file, innermost first.
 fn unclosed_at_eof(diagnostics: &mut Diagnostics, open: &[Opener], text: &str, file: FileId) {

@@ -13,8 +13,8 @@
 //!   token, as yacc's own grammar lexes `C_IDENTIFIER`. That keeps both grammars LR(1) and
 //!   lets a declaration whose `;` is missing end where the next declaration begins.
 //!
-//! For speed, a lexer made with [`Lexer::merging`] (the skeleton parser's, and only it) also
-//! merges well-formed constructs into one token each ([`merge`]). A lexer made with
+//! For speed, a lexer made with `Lexer::merging` (the skeleton parser's, and only it) also
+//! merges well-formed constructs into one token each (`lexer/merge.rs`). A lexer made with
 //! [`Lexer::new`] gives every other user the plain token stream.
 
 mod merge;
