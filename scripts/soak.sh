@@ -26,6 +26,7 @@ targets=(
   "skel-sim --test robustness"
   "skel-syntax --test robustness"
   "skel-syntax --lib"
+  "skel-tree-sitter --test agreement"
 )
 
 run() { # package target... [cargo test arguments]

@@ -77,7 +77,10 @@ fn the_motion_capture_samples_are_in_the_repository_with_their_terms() {
 /// `package --lib` for a unit test in `crates/package/src/`. Each block or runner must take
 /// `skel_testkit::property_config`.
 fn property_test_targets() -> Vec<String> {
-    let markers = [["proptest", "!"].concat(), ["TestRunner", "::new("].concat()];
+    let markers = [
+        ["proptest", "!"].concat(),
+        ["TestRunner", "::new("].concat(),
+    ];
     let config = ["skel_testkit::", "property_config("].concat();
     let mut found = Vec::new();
     for path in files_under(root()) {
@@ -86,7 +89,10 @@ fn property_test_targets() -> Vec<String> {
             continue;
         }
         let text = std::fs::read_to_string(&path).unwrap();
-        let blocks: usize = markers.iter().map(|m| text.matches(m.as_str()).count()).sum();
+        let blocks: usize = markers
+            .iter()
+            .map(|m| text.matches(m.as_str()).count())
+            .sum();
         if blocks == 0 {
             continue;
         }

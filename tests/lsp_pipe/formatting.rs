@@ -65,3 +65,33 @@ fn skelfmt_toml_decides_the_layout() {
     );
     lsp.shut_down();
 }
+
+/// A CRLF file formats to CRLF throughout, whole or by range (the formatter keeps the file's
+/// own line endings; the server must not mix them in).
+#[test]
+fn crlf_stays_crlf() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("dos.skel");
+    let text = "l_knee: x 0 150;\r\n/* a comment\r\n   on two lines */\r\nbegin body (l_hip   l_knee) end\r\n";
+    let uri = file_uri(&path);
+    let mut lsp = Lsp::start();
+    lsp.initialize_plain();
+    lsp.open(&uri, text, 1);
+    let formatted = apply_edits(text, &format_request(&mut lsp, &uri, 2, true));
+    assert_ne!(formatted, text);
+    assert!(
+        !formatted.replace("\r\n", "").contains(['\r', '\n']),
+        "{formatted:?}"
+    );
+    let range = lsp.call(
+        "textDocument/rangeFormatting",
+        json!({"textDocument": {"uri": uri}, "range": {"start": {"line": 3, "character": 0}, "end": {"line": 3, "character": 5}},
+               "options": {"tabSize": 2, "insertSpaces": true}}),
+    );
+    let ranged = apply_edits(text, &range);
+    assert!(
+        !ranged.replace("\r\n", "").contains(['\r', '\n']),
+        "{ranged:?}"
+    );
+    lsp.shut_down();
+}

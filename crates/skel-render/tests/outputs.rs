@@ -178,13 +178,27 @@ fn a_png_decodes_at_its_size_and_shows_the_figure() {
         p.distance(a + (b - a) * t)
     };
     let width = Style::default().line_width;
+    // The joints' dots are drawn over the bones: a bone whose middle lies under any dot (a
+    // short bone, or the fingers stacked in the front view) cannot show there.
+    let joints: Vec<DVec2> = (0..frames.frames[0].positions.len()).map(at).collect();
+    let under_a_dot = |p: DVec2| {
+        let radius = Style::default().joint_radius + width / 2.0;
+        joints.iter().any(|&j| j.distance(p) <= radius)
+    };
+    let mut seen = 0;
     for &(a, b) in &segs {
         let middle = (a + b) / 2.0;
+        if under_a_dot(middle) {
+            continue;
+        }
+        seen += 1;
         assert!(
             dark.iter().any(|&p| p.distance(middle) <= width),
             "no bone drawn at the middle {middle} of the segment {a}..{b}"
         );
     }
+    // The trunk, arms and legs are long enough to show (the hands and feet are under dots).
+    assert!(seen >= 12, "only {seen} of {} bones visible", segs.len());
     for &p in &dark {
         let nearest = segs
             .iter()
