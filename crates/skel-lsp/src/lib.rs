@@ -17,6 +17,13 @@ pub mod server;
 pub mod state;
 pub mod transport;
 
+/// Writes a line to the server's log. Standard error is that log: standard output carries the
+/// protocol, and editors show a server's standard error in its output channel.
+#[allow(clippy::print_stderr)]
+pub(crate) fn log_line(message: &str) {
+    eprintln!("skel-lsp: {message}");
+}
+
 pub use server::Backend;
 pub use transport::{serve, Ended};
 

@@ -174,11 +174,11 @@ impl Backend {
             return false;
         };
         if version <= doc.version {
-            eprintln!(
-                "skel-lsp: a change to {} at version {version}, not after the document's {}: ignored as stale",
+            crate::log_line(&format!(
+                "a change to {} at version {version}, not after the document's {}: ignored as stale",
                 uri.as_str(),
                 doc.version
-            );
+            ));
             return false;
         }
         apply(doc, changes, encoding);

@@ -214,7 +214,7 @@ impl<R: Sink<Response> + Unpin> Session<R> {
     /// A message for the server's log: standard error, and the client's log
     /// (`window/logMessage`, as a warning).
     async fn log(&self, message: &str) {
-        eprintln!("skel-lsp: {message}");
+        crate::log_line(message);
         let note = json!({
             "jsonrpc": "2.0",
             "method": "window/logMessage",

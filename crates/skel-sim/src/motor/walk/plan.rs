@@ -198,7 +198,7 @@ pub struct Plan {
 
 impl Plan {
     /// The walk a gait asks for. An explicit stride must fit the legs' ranges (see
-    /// [`Plan::range_fault`]); the default is the longest of 0.76 × the leg length, shrunk
+    /// `Plan::range_fault`); the default is the longest of 0.76 × the leg length, shrunk
     /// by 5% at a time, whose planned stances fit them.
     pub fn new(figure: &Figure, gait: Gait) -> Result<Plan, String> {
         if gait.stride > 0.0 {
