@@ -2,6 +2,7 @@
 //! [`SourceMap`](skel_report::SourceMap), and the `check`, `run` and `repl` commands. The binaries in
 //! `src/bin/` are thin wrappers around it.
 
+pub mod analyze;
 pub mod check;
 pub mod export;
 pub mod files;

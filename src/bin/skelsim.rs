@@ -310,6 +310,13 @@ enum Command {
         #[arg(long, value_name = "WHEN", default_value = "auto")]
         color: ColorChoice,
     },
+    /// Analyse the gait in frames (a walk, a script's run, imported motion capture).
+    ///
+    /// Gait events per foot, stride, cadence, speed, stance and double support, foot slip,
+    /// the skating ratio, ground penetration, joint-limit excursions, segment-length drift,
+    /// sagittal angles and, with --norms, the Gait Profile Score (docs/gait-analysis.md).
+    /// Exit status: 0 done, 1 frames that cannot be analysed, 2 usage or I/O problems.
+    Analyze(skel::analyze::AnalyzeArgs),
 }
 
 /// What `export` writes.
@@ -710,6 +717,11 @@ fn main() {
                 &mut std::io::stderr().lock(),
             )
         }
+        Command::Analyze(args) => skel::analyze::run(
+            &args,
+            &mut std::io::stdout().lock(),
+            &mut std::io::stderr().lock(),
+        ),
     };
     std::process::exit(code);
 }
