@@ -4,7 +4,7 @@
 use crate::exit;
 use crate::files::write_atomically;
 use skel_gait::plot::{self, Joint};
-use skel_gait::{Analysis, Limits, Norms, Options};
+use skel_gait::{Analysis, Heel, Limits, Norms, Options};
 use skel_report::SourceMap;
 use std::fmt::Write as _;
 use std::io::Write;
@@ -268,9 +268,11 @@ pub fn table(a: &Analysis, frames: &skel_frames::Frames) -> String {
 fn feet_section(t: &mut String, a: &Analysis, frames: &skel_frames::Frames) {
     let _ = writeln!(t, "\nfeet ({})", a.feet.len());
     for (foot, events) in a.feet.iter().zip(&a.events) {
-        let heel = foot.heel.map_or("made below the ankle".to_string(), |h| {
-            format!("`{}`", name(frames, h))
-        });
+        let heel = match foot.heel {
+            Heel::Joint(h) => format!("`{}`", name(frames, h)),
+            Heel::Made => "made below the ankle".to_string(),
+            Heel::Raised => "raised (none on the ground)".to_string(),
+        };
         let contacts: Vec<&str> = foot.contacts.iter().map(|&j| name(frames, j)).collect();
         let _ = writeln!(
             t,

@@ -85,8 +85,9 @@ pub struct FootEvents {
     pub initial_contacts: Vec<usize>,
     /// The first frame after each contact that ends before the last frame.
     pub toe_offs: Vec<usize>,
-    /// Minimum toe clearance of each swing, figure units.
-    pub toe_clearances: Vec<f64>,
+    /// Minimum toe clearance of each swing between two contacts, in figure units, with the
+    /// swing's first frame (its toe-off): `(toe-off, clearance)`.
+    pub toe_clearances: Vec<(usize, f64)>,
 }
 
 /// Everything measured, as the JSON report has it.
@@ -99,6 +100,9 @@ pub struct Analysis {
     pub scale: Scale,
     /// The overall direction of travel (horizontal, unit).
     pub direction: [f64; 3],
+    /// The lowest and highest floor height over the frames (the floor in a frame is the
+    /// lowest any foot's contact point is within a second either side).
+    pub floor: [f64; 2],
     pub feet: Vec<Foot>,
     pub events: Vec<FootEvents>,
     pub strides: Vec<Stride>,
@@ -159,13 +163,12 @@ fn no_feet(frames: &Frames, scale: &Scale) -> GaitError {
     ))
 }
 
-/// Minimum toe clearance of each swing: the foot's lowest point's height between the two
-/// peaks of its swing (after toe-off and before the next contact), or over the middle half
-/// of the swing when it has one peak.
-fn toe_clearances(frames: &Frames, foot: &Foot, contacts: &[Contact], scale: &Scale) -> Vec<f64> {
+/// Minimum toe clearance of each swing: the foot's lowest point's height above the floor
+/// between the two peaks of its swing (after toe-off and before the next contact), or over
+/// the middle half of the swing when it has one peak.
+fn toe_clearances(track: &[Vec<DVec3>], contacts: &[Contact], floor: &[f64]) -> Vec<(usize, f64)> {
     let clearance = |f: usize| {
-        let points = foot.points_at(frames, f);
-        points.iter().map(|p| p.y).fold(f64::INFINITY, f64::min) - scale.ground
+        track[f].iter().map(|p| p.y).fold(f64::INFINITY, f64::min) - floor[f]
     };
     contacts
         .windows(2)
@@ -180,23 +183,23 @@ fn toe_clearances(frames: &Frames, foot: &Foot, contacts: &[Contact], scale: &Sc
             };
             h.get(a..b.max(a + 1).min(h.len()))
                 .and_then(|mid| mid.iter().copied().reduce(f64::min))
+                .map(|clearance| (off, clearance))
         })
         .collect()
 }
 
-fn leg_length(frames: &Frames, feet: &[Foot], scale: &Scale) -> Option<f64> {
+/// The mean over the legs of thigh + shank (in frame 0) + the ankle's lowest height above
+/// the floor.
+fn leg_length(frames: &Frames, feet: &[Foot], floor: &[f64]) -> Option<f64> {
     let lengths: Vec<f64> = feet
         .iter()
         .filter_map(|foot| {
             let (hip, knee) = (foot.hip?, foot.knee?);
             let at = |j: u32| DVec3::from(frames.frames[0].positions[j as usize]);
             let ankle_low = (0..frames.frames.len())
-                .map(|f| feet::height(frames, f, foot.ankle))
+                .map(|f| feet::height(frames, f, foot.ankle) - floor[f])
                 .fold(f64::INFINITY, f64::min);
-            Some(
-                at(hip).distance(at(knee)) + at(knee).distance(at(foot.ankle)) + ankle_low
-                    - scale.ground,
-            )
+            Some(at(hip).distance(at(knee)) + at(knee).distance(at(foot.ankle)) + ankle_low)
         })
         .collect();
     (!lengths.is_empty()).then(|| lengths.iter().sum::<f64>() / lengths.len() as f64)
@@ -209,7 +212,24 @@ struct Measured<'a> {
     scale: &'a Scale,
     leg_length: Option<f64>,
     events: &'a [FootEvents],
+    strides: &'a [Stride],
     sagittal: &'a Sagittal,
+}
+
+/// The mean minimum toe clearance over the swings of the steady strides.
+fn mean_toe_clearance(events: &[FootEvents], strides: &[Stride]) -> Option<f64> {
+    let clearances: Vec<f64> = strides
+        .iter()
+        .filter(|s| s.steady)
+        .filter_map(|s| {
+            let swings = &events[s.foot].toe_clearances;
+            swings
+                .iter()
+                .find(|(off, _)| (s.start..s.end).contains(off))
+                .map(|&(_, clearance)| clearance)
+        })
+        .collect();
+    (!clearances.is_empty()).then(|| clearances.iter().sum::<f64>() / clearances.len() as f64)
 }
 
 fn score(m: Measured, norms: Option<&Norms>) -> Option<Score> {
@@ -223,12 +243,7 @@ fn score(m: Measured, norms: Option<&Norms>) -> Option<Score> {
     let group = SpeedGroup::of_speed(v);
     let (lo, hi) = group.speed_range();
     let per_minute = 60.0 / (length / g).sqrt();
-    let (cadence, cadence_sd) = group.cadence();
-    let clearances: Vec<f64> = m
-        .events
-        .iter()
-        .flat_map(|e| e.toe_clearances.iter().copied())
-        .collect();
+    let (cadence, cadence_sd) = norms::cadence_at(v);
     Some(Score {
         leg_length: length,
         dimensionless_speed: v,
@@ -237,10 +252,29 @@ fn score(m: Measured, norms: Option<&Norms>) -> Option<Score> {
         cadence: st.cadence,
         cadence_norm: cadence * per_minute,
         cadence_norm_sd: cadence_sd * per_minute,
-        min_toe_clearance: (!clearances.is_empty())
-            .then(|| clearances.iter().sum::<f64>() / clearances.len() as f64),
+        min_toe_clearance: mean_toe_clearance(m.events, m.strides),
         gps: norms.and_then(|n| norms::gait_profile_score(m.sagittal, n, group)),
     })
+}
+
+fn foot_events_of(contacts: Vec<Contact>, track: &[Vec<DVec3>], floor: &[f64]) -> FootEvents {
+    let starts = |heel_only: bool| {
+        contacts
+            .iter()
+            .filter(|c| match &c.strike {
+                Some(what) => !heel_only || what == "heel",
+                None => false,
+            })
+            .map(|c| c.start)
+            .collect()
+    };
+    FootEvents {
+        heel_strikes: starts(true),
+        initial_contacts: starts(false),
+        toe_offs: contacts.iter().filter(|c| c.off.is_some()).map(|c| c.end).collect(),
+        toe_clearances: toe_clearances(track, &contacts, floor),
+        contacts,
+    }
 }
 
 /// Analyses frames: see the crate's documentation for every quantity.
@@ -260,42 +294,32 @@ pub fn analyze(frames: &Frames, options: &Options) -> Result<Analysis, GaitError
     if feet.is_empty() {
         return Err(no_feet(frames, &scale));
     }
-    let down: Vec<Vec<bool>> = feet
-        .iter()
-        .map(|f| events::down(frames, f, &scale))
+    let tracks: Vec<Vec<Vec<DVec3>>> = feet.iter().map(|f| f.track(frames)).collect();
+    let floors = events::floors(frames.fps, &tracks, &scale);
+    let floor = &floors.figure;
+    let contacts: Vec<Vec<Contact>> = (0..feet.len())
+        .map(|i| events::contacts(frames, &feet[i], &tracks[i], &floors.points[i], &scale))
         .collect();
-    let feet_down: Vec<usize> = (0..frames.frames.len())
+    let count = frames.frames.len();
+    let down: Vec<Vec<bool>> = contacts.iter().map(|c| events::down(c, count)).collect();
+    let feet_down: Vec<usize> = (0..count)
         .map(|t| down.iter().filter(|d| d[t]).count())
         .collect();
     let mut strides = Vec::new();
     let mut foot_events = Vec::new();
-    for (index, foot) in feet.iter().enumerate() {
-        let contacts = events::contacts(frames, foot, &down[index]);
+    for (index, (foot, contacts)) in feet.iter().zip(contacts).enumerate() {
         strides.extend(events::strides(frames, index, foot, &contacts, &feet_down));
-        foot_events.push(FootEvents {
-            heel_strikes: contacts
-                .iter()
-                .filter(|c| c.strike.as_deref() == Some("heel"))
-                .map(|c| c.start)
-                .collect(),
-            initial_contacts: contacts
-                .iter()
-                .filter(|c| c.strike.is_some())
-                .map(|c| c.start)
-                .collect(),
-            toe_offs: contacts
-                .iter()
-                .filter(|c| c.off.is_some())
-                .map(|c| c.end)
-                .collect(),
-            toe_clearances: toe_clearances(frames, foot, &contacts, &scale),
-            contacts,
-        });
+        foot_events.push(foot_events_of(contacts, &tracks[index], floor));
     }
+    let initial_contacts: Vec<Vec<usize>> = foot_events
+        .iter()
+        .map(|e| e.initial_contacts.clone())
+        .collect();
+    events::mark_cycles(&mut strides, &initial_contacts);
     let spatiotemporal = events::spatiotemporal(&strides, feet.len());
     let stride_length = spatiotemporal.as_ref().map(|s| s.stride_length);
     let quality = Quality {
-        slip: quality::slip(frames, &feet, &scale, stride_length),
+        slip: quality::slip(&tracks, &down, &floors.points, &scale, stride_length),
         skating: quality::skating(frames, &feet, &scale),
         penetration: quality::penetration(frames, &scale),
         limits: options
@@ -311,8 +335,9 @@ pub fn analyze(frames: &Frames, options: &Options) -> Result<Analysis, GaitError
             spatiotemporal: spatiotemporal.as_ref(),
             feet: feet.len(),
             scale: &scale,
-            leg_length: leg_length(frames, &feet, &scale),
+            leg_length: leg_length(frames, &feet, floor),
             events: &foot_events,
+            strides: &strides,
             sagittal: &sagittal,
         },
         options.norms.as_ref(),
@@ -324,6 +349,10 @@ pub fn analyze(frames: &Frames, options: &Options) -> Result<Analysis, GaitError
         fps: frames.fps,
         scale,
         direction,
+        floor: [
+            floor.iter().copied().fold(f64::INFINITY, f64::min),
+            floor.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        ],
         feet,
         events: foot_events,
         strides,

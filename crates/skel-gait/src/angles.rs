@@ -7,8 +7,10 @@
 //! down the leg). Then, in degrees, with the clinical signs:
 //! - **hip flexion +**: the thigh's (hip → knee) inclination;
 //! - **knee flexion +**: the thigh's inclination minus the shank's (knee → ankle);
-//! - **ankle dorsiflexion +**: the foot's (heel → toe) pitch above the horizontal, toe up
-//!   positive, minus the shank's inclination: 0 with the shank upright and the foot flat.
+//! - **ankle dorsiflexion +**: the foot's (ankle → ball) pitch, toe up positive, less its
+//!   pitch when the foot is flat ([`crate::Foot::flat_pitch`]), minus the shank's
+//!   inclination: 0 with the shank upright and the foot flat. The foot runs to the ball, as
+//!   the clinical foot runs to the metatarsal heads, so the toes' bending is not ankle motion.
 //!
 //! The hip angle is the thigh's against the vertical, not against a pelvis: a stick figure
 //! has no pelvic landmarks. [`crate::norms`] compares it with the norm's hip flexion minus
@@ -65,8 +67,8 @@ pub fn sagittal_at(
     let at = |j: u32| DVec3::from(frames.frames[frame].positions[j as usize]);
     let thigh = inclination(at(knee) - at(hip), direction);
     let shank = inclination(at(foot.ankle) - at(knee), direction);
-    let axis = at(foot.toe) - foot.heel_at(frames, frame);
-    let pitch = axis.y.atan2(axis.dot(direction)).to_degrees();
+    let axis = at(foot.ball) - at(foot.ankle);
+    let pitch = axis.y.atan2(axis.dot(direction)).to_degrees() - foot.flat_pitch;
     Some([thigh, thigh - shank, pitch - shank])
 }
 
@@ -107,13 +109,16 @@ fn cycle_of(curves: &[Vec<[f64; 3]>], k: usize) -> Cycle {
     Cycle { mean, sd }
 }
 
-/// Each leg's angles averaged over its strides.
+/// Each leg's angles averaged over its steady strides.
 pub(crate) fn sagittal(frames: &Frames, feet: &[Foot], strides: &[Stride]) -> Sagittal {
     let legs = feet
         .iter()
         .enumerate()
         .filter_map(|(index, foot)| {
-            let own: Vec<&Stride> = strides.iter().filter(|s| s.foot == index).collect();
+            let own: Vec<&Stride> = strides
+                .iter()
+                .filter(|s| s.foot == index && s.steady)
+                .collect();
             let curves: Vec<Vec<[f64; 3]>> = own
                 .iter()
                 .map(|s| stride_cycle(frames, foot, s))

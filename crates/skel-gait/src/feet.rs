@@ -6,14 +6,17 @@
 //!   [`Scale::factor`] `= H / 1.75 m` scales every threshold, as the motion-synthesis
 //!   literature scales its 5 cm and 0.5 m/s to the figure.
 //! - A **contact joint** is one (not the top node) that is within contact height of the
-//!   ground in some frame. Its **foot root** (the ankle) is its highest ancestor whose lowest
-//!   height over the frames stays under a fifth of `H`: the knee, halfway up the leg, is
-//!   above that, the ankle below. Contact joints with the same root make one foot.
+//!   ground in some frame. Its **foot root** (the ankle) is its highest ancestor whose median
+//!   height over the frames is under a fifth of `H`: the knee, a quarter of the height up
+//!   or more, is above that, the ankle below. (The median, not the lowest: a knee that
+//!   swings low for a few frames, or a kneel, does not make the knee part of the foot.)
+//!   Contact joints with the same root make one foot.
 //! - A foot's **heel** is a contact joint behind its ankle (in the foot's own forward
-//!   direction) where there is one; otherwise a point made below the ankle, level with the
-//!   toe in the frame where the ankle is lowest (foot flat), carried by the ankle's
-//!   orientation (a motion-capture foot is `foot toes toes_end`, with no heel). Its **toe**
-//!   is the contact point farthest ahead of the heel.
+//!   direction) where there is one. Otherwise, when the ankle is low (a plantigrade foot),
+//!   a point made below the ankle, level with the toe in the frame where the ankle is lowest
+//!   (foot flat), carried by the ankle's orientation (a motion-capture foot is
+//!   `foot toes toes_end`, with no heel); when it is high (a digitigrade foot), none
+//!   ([`Heel`]). Its **toe** is the contact joint farthest ahead of the heel.
 //! - The **leg** is the ankle's parent (knee) and grandparent (hip), when they exist.
 
 use glam::{DQuat, DVec3};
@@ -21,12 +24,13 @@ use serde::Serialize;
 use skel_frames::Frames;
 
 /// Contact height and skating speed of the literature, for a 1.75 m person, in metres and
-/// metres per second.
+/// metres per second. The same 0.5 m/s is Ghoussayni et al.'s (2004) threshold for gait
+/// events: a foot marker slower than that is on the ground.
 pub const CONTACT_HEIGHT: f64 = 0.05;
 pub const SKATING_SPEED: f64 = 0.5;
 /// The reference height those thresholds are for, in metres.
 pub const REFERENCE_HEIGHT: f64 = 1.75;
-/// A foot root's lowest height stays under this share of the figure's height.
+/// A foot root's median height is under this share of the figure's height.
 const FOOT_ROOT_SHARE: f64 = 0.2;
 
 /// The figure's size and the thresholds that follow from it, in figure units.
@@ -43,11 +47,31 @@ pub struct Scale {
     pub factor: f64,
     /// A joint is in contact under this height above the ground.
     pub contact_height: f64,
-    /// A joint in contact skates faster than this, horizontally (units per second).
+    /// A joint in contact skates faster than this, horizontally (units per second); a
+    /// contact point slower than this (in 3D) may be planted (gait events).
     pub skating_speed: f64,
     /// The length of a figure unit in metres (for gravity in the dimensionless speed).
     pub metres_per_unit: f64,
 }
+
+/// A foot's heel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Heel {
+    /// A contact joint behind the ankle.
+    Joint(u32),
+    /// No joint there, but the ankle is low (its height above the toe under half its
+    /// distance ahead to it: a plantigrade foot, as people's): a point made below the ankle,
+    /// as for motion capture's `foot toes toes_end`.
+    Made,
+    /// None on the ground: the ankle stands high above the toes (a digitigrade foot, as the
+    /// dragon's or a dog's).
+    Raised,
+}
+
+/// The ankle of a plantigrade foot is lower above its toe than this share of its horizontal
+/// distance to it (people: about 0.4; the dragon's claws: 0.7).
+const PLANTIGRADE_SLOPE: f64 = 0.5;
 
 /// One foot: its joints, contact points and leg.
 #[derive(Clone, Debug, Serialize)]
@@ -62,10 +86,18 @@ pub struct Foot {
     pub hip: Option<u32>,
     /// The joints that touch the ground in some frame.
     pub contacts: Vec<u32>,
-    /// The heel: a contact joint, or `None` when the heel is made below the ankle.
-    pub heel: Option<u32>,
-    /// The point farthest ahead of the heel (a joint).
+    /// The heel: a contact joint, a point made below the ankle, or none on the ground.
+    pub heel: Heel,
+    /// The contact joint farthest ahead of the heel (or of the ankle, for a raised heel).
     pub toe: u32,
+    /// The ball of the foot: the toe's parent when that is below the ankle (`l_balloffoot`,
+    /// CMU's `ltoes`), else the toe. The foot segment of the ankle angle runs from the ankle
+    /// to it, as the clinical foot runs to the metatarsal heads (so the toes' own bending at
+    /// push-off is not ankle motion).
+    pub ball: u32,
+    /// The foot segment's pitch in the frame the foot is flat (the ankle at its lowest),
+    /// degrees: the ankle angle's zero, as a laboratory's standing trial sets it.
+    pub flat_pitch: f64,
     /// Every joint of the foot (the ankle's subtree).
     #[serde(skip)]
     pub joints: Vec<u32>,
@@ -75,16 +107,41 @@ pub struct Foot {
 }
 
 impl Foot {
-    /// The heel point's position in a frame.
-    pub fn heel_at(&self, frames: &Frames, frame: usize) -> DVec3 {
+    /// The heel point's position in a frame: the heel joint or the made heel (`None` for a
+    /// raised heel).
+    pub fn heel_at(&self, frames: &Frames, frame: usize) -> Option<DVec3> {
         let f = &frames.frames[frame];
         match self.heel {
-            Some(j) => DVec3::from(f.positions[j as usize]),
-            None => {
+            Heel::Joint(j) => Some(DVec3::from(f.positions[j as usize])),
+            Heel::Made => {
                 let ankle = DVec3::from(f.positions[self.ankle as usize]);
-                ankle + DQuat::from_array(f.orientations[self.ankle as usize]) * self.heel_offset
+                let turn = DQuat::from_array(f.orientations[self.ankle as usize]);
+                Some(ankle + turn * self.heel_offset)
             }
+            Heel::Raised => None,
         }
+    }
+
+    /// The foot's back end: the heel point, or the ankle for a raised heel. The foot is the
+    /// segment from it to the toe.
+    pub fn rear_at(&self, frames: &Frames, frame: usize) -> DVec3 {
+        self.heel_at(frames, frame)
+            .unwrap_or_else(|| DVec3::from(frames.frames[frame].positions[self.ankle as usize]))
+    }
+
+    /// The point a stride is measured by: the heel point, or the toe for a raised heel (both
+    /// stay put while the foot is down).
+    pub fn stride_point_at(&self, frames: &Frames, frame: usize) -> DVec3 {
+        self.heel_at(frames, frame)
+            .unwrap_or_else(|| DVec3::from(frames.frames[frame].positions[self.toe as usize]))
+    }
+
+    /// Every contact point's position in every frame (`[frame][point]`, points as
+    /// [`Foot::points_at`] lists them).
+    pub(crate) fn track(&self, frames: &Frames) -> Vec<Vec<DVec3>> {
+        (0..frames.frames.len())
+            .map(|f| self.points_at(frames, f))
+            .collect()
     }
 
     /// Every contact point's position in a frame: the contact joints, then a made heel.
@@ -95,38 +152,26 @@ impl Foot {
             .iter()
             .map(|&j| DVec3::from(f.positions[j as usize]))
             .collect();
-        if self.heel.is_none() {
-            points.push(self.heel_at(frames, frame));
+        if self.heel == Heel::Made {
+            points.extend(self.heel_at(frames, frame));
         }
         points
     }
 }
 
-/// Which of the foot's contact points (as [`Foot::points_at`] lists them) are planted in
-/// each frame: under the contact height and moving horizontally slower than the skating
-/// speed into or out of the frame (a foot swinging low past the ground is not planted).
-pub(crate) fn planted(frames: &Frames, foot: &Foot, scale: &Scale) -> Vec<Vec<bool>> {
-    let points: Vec<Vec<DVec3>> = (0..frames.frames.len())
-        .map(|f| foot.points_at(frames, f))
-        .collect();
-    let step = scale.skating_speed / frames.fps;
-    let slow = |a: DVec3, b: DVec3| horizontal(a - b).length() <= step;
-    (0..points.len())
-        .map(|f| {
-            (0..points[f].len())
-                .map(|k| {
-                    let p = points[f][k];
-                    let before = f > 0 && slow(p, points[f - 1][k]);
-                    let after = f + 1 < points.len() && slow(p, points[f + 1][k]);
-                    p.y - scale.ground <= scale.contact_height && (before || after)
-                })
-                .collect()
-        })
-        .collect()
-}
-
 pub(crate) fn height(frames: &Frames, frame: usize, joint: u32) -> f64 {
     frames.frames[frame].positions[joint as usize][1]
+}
+
+/// The median height of each joint over the frames.
+fn median_heights(frames: &Frames) -> Vec<f64> {
+    (0..frames.joints.len())
+        .map(|j| {
+            let mut heights: Vec<f64> = frames.frames.iter().map(|f| f.positions[j][1]).collect();
+            heights.sort_by(f64::total_cmp);
+            heights[heights.len() / 2]
+        })
+        .collect()
 }
 
 /// The lowest height each joint reaches over the frames.
@@ -169,6 +214,7 @@ pub(crate) fn scale(frames: &Frames, ground: f64, metres_per_unit: f64) -> Scale
 /// The feet: left, right; or with more than two, left and right of each pair from the front.
 pub(crate) fn find_feet(frames: &Frames, scale: &Scale) -> Vec<Foot> {
     let lowest = lowest_heights(frames);
+    let median = median_heights(frames);
     let parents: Vec<Option<u32>> = frames.joints.iter().map(|j| j.parent).collect();
     let limit = scale.ground + FOOT_ROOT_SHARE * scale.height;
     let mut roots: Vec<(u32, Vec<u32>)> = Vec::new();
@@ -179,7 +225,7 @@ pub(crate) fn find_feet(frames: &Frames, scale: &Scale) -> Vec<Foot> {
         }
         let mut root = j;
         while let Some(p) = parents[root as usize] {
-            if parents[p as usize].is_none() || lowest[p as usize] >= limit {
+            if parents[p as usize].is_none() || median[p as usize] >= limit {
                 break;
             }
             root = p;
@@ -216,7 +262,8 @@ fn flat_frame(frames: &Frames, ankle: u32) -> usize {
         .unwrap_or(0)
 }
 
-fn horizontal(v: DVec3) -> DVec3 {
+/// `v` with its vertical part removed.
+pub(crate) fn horizontal(v: DVec3) -> DVec3 {
     DVec3::new(v.x, 0.0, v.z)
 }
 
@@ -239,21 +286,29 @@ fn make_foot(frames: &Frames, parents: &[Option<u32>], ankle: u32, contacts: Vec
         .copied()
         .filter(|&j| along(j) < 0.0)
         .min_by(|&a, &b| along(a).total_cmp(&along(b)));
-    let (heel, heel_point, heel_offset) = match behind {
-        Some(h) => (Some(h), at(h), DVec3::ZERO),
-        None => {
+    let plantigrade = ankle_at.y - at(far).y
+        < PLANTIGRADE_SLOPE * horizontal(at(far) - ankle_at).length();
+    let (heel, rear, heel_offset) = match behind {
+        Some(h) => (Heel::Joint(h), at(h), DVec3::ZERO),
+        None if plantigrade => {
             let point = DVec3::new(ankle_at.x, at(far).y, ankle_at.z);
             let orientation = DQuat::from_array(frames.frames[flat].orientations[ankle as usize]);
-            (None, point, orientation.inverse() * (point - ankle_at))
+            (Heel::Made, point, orientation.inverse() * (point - ankle_at))
         }
+        None => (Heel::Raised, ankle_at, DVec3::ZERO),
     };
     let toe = *contacts
         .iter()
         .max_by(|&&a, &&b| {
-            let d = |j: u32| (at(j) - heel_point).dot(forward);
+            let d = |j: u32| (at(j) - rear).dot(forward);
             d(a).total_cmp(&d(b))
         })
         .expect("a foot has a contact joint");
+    let ball = parents[toe as usize]
+        .filter(|&b| b != ankle && b > ankle)
+        .unwrap_or(toe);
+    let foot = at(ball) - ankle_at;
+    let flat_pitch = foot.y.atan2(foot.dot(forward)).to_degrees();
     let knee = parents[ankle as usize].filter(|&k| parents[k as usize].is_some());
     let hip = knee
         .and_then(|k| parents[k as usize])
@@ -267,6 +322,8 @@ fn make_foot(frames: &Frames, parents: &[Option<u32>], ankle: u32, contacts: Vec
         contacts,
         heel,
         toe,
+        ball,
+        flat_pitch,
         joints: subtree(parents, ankle),
         heel_offset,
     }
@@ -284,7 +341,7 @@ pub(crate) fn travel_direction(frames: &Frames, feet: &[Foot], scale: &Scale) ->
         .iter()
         .map(|foot| {
             let toe = DVec3::from(frames.frames[0].positions[foot.toe as usize]);
-            horizontal(toe - foot.heel_at(frames, 0)).normalize_or_zero()
+            horizontal(toe - foot.rear_at(frames, 0)).normalize_or_zero()
         })
         .sum();
     forward.try_normalize().unwrap_or(DVec3::Z)

@@ -43,6 +43,6 @@ pub use analysis::FootEvents;
 pub use analysis::{analyze, Analysis, GaitError, Options, REPORT_FORMAT, REPORT_VERSION};
 pub use angles::{Cycle, LegAngles, Sagittal, CYCLE_POINTS};
 pub use events::{Contact, Spatiotemporal, Stride};
-pub use feet::{Foot, Scale};
+pub use feet::{Foot, Heel, Scale};
 pub use norms::{Gps, LegScore, Norms, Score, SpeedGroup};
 pub use quality::{Excursions, Limits, Penetration, Quality, SegmentDrift, Skating, Slip};

@@ -126,6 +126,26 @@ impl SpeedGroup {
     }
 }
 
+/// The dimensionless cadence's norm (mean, SD; steps per second × √(L/g)) at a
+/// dimensionless speed: linear between the groups' mean speeds, and the first or last
+/// group's beyond them. Cadence rises with speed within a group too, so a figure's cadence
+/// is compared with the norm at its own speed rather than with its group's mean.
+pub fn cadence_at(v: f64) -> (f64, f64) {
+    let first = &GROUP_DATA[0];
+    if v <= first.speed.0 {
+        return first.cadence;
+    }
+    for pair in GROUP_DATA.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        if v <= b.speed.0 {
+            let w = (v - a.speed.0) / (b.speed.0 - a.speed.0);
+            let mix = |x: f64, y: f64| x + w * (y - x);
+            return (mix(a.cadence.0, b.cadence.0), mix(a.cadence.1, b.cadence.1));
+        }
+    }
+    GROUP_DATA[GROUP_DATA.len() - 1].cadence
+}
+
 /// One group's curves: hip, knee and ankle flexion (mean, SD) and the pelvic tilt's mean.
 #[derive(Clone, Debug)]
 pub struct GroupCurves {
@@ -243,11 +263,13 @@ pub struct Score {
     pub group: SpeedGroup,
     /// Whether the speed lies inside the group's range.
     pub in_range: bool,
-    /// Steps per minute: measured, and the group's mean and SD for this leg length.
+    /// Steps per minute: measured, and the norm's mean and SD at this dimensionless speed
+    /// ([`cadence_at`]) for this leg length.
     pub cadence: f64,
     pub cadence_norm: f64,
     pub cadence_norm_sd: f64,
-    /// The mean minimum toe clearance in mid-swing, figure units (`None` without a swing).
+    /// The mean minimum toe clearance in mid-swing over the gait cycles' swings, figure units
+    /// (`None` without a swing).
     pub min_toe_clearance: Option<f64>,
     /// `None` without normative curves.
     pub gps: Option<Gps>,

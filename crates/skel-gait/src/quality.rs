@@ -2,20 +2,22 @@
 //! that skate (the motion-synthesis literature's ratio), joints below the ground, angles
 //! past their ranges, and segments that change length.
 
-use crate::feet::{height, Foot, Scale};
+use crate::feet::{height, horizontal, Foot, Scale};
 use glam::DVec3;
 use serde::Serialize;
 use skel_frames::Frames;
 
 /// Foot slip: how far a supporting point moves horizontally while it supports.
 ///
-/// A point supports in a frame when it is planted (in contact, and not moving faster than
-/// the skating speed into or out of the frame) and is its foot's lowest point (or
-/// within a thousandth of the figure's height of it, so that a flat foot's heel and toe
-/// both support). Each run of frames in which one point supports is one support; its slip
-/// is the farthest the point gets, horizontally, from where the support began. A foot
-/// rolling over its heel, ball and toe hands the support on: the heel rising behind the ball
-/// is not slipping.
+/// A point supports in a frame when its foot is down (in one of its contacts), it touches
+/// the ground (within 1 mm of its floor, for a 1.75 m figure), and it is its foot's lowest
+/// point (or within a thousandth of the figure's height of it, so that a flat foot's heel
+/// and toe both support). Its own speed plays no part: a foot sliding fast while it carries
+/// the figure slips. (A foot sliding faster than the skating speed all through its stance
+/// is never planted, so it has no contact: it shows as skating, and as stance missing.)
+/// Each run of frames in which one point supports is one support; its slip is the farthest
+/// the point gets, horizontally, from where the support began. A foot rolling over its
+/// heel, ball and toe hands the support on: the heel rising behind the ball is not slipping.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Slip {
     pub supports: usize,
@@ -120,43 +122,51 @@ pub struct Quality {
     pub segments: SegmentDrift,
 }
 
-fn horizontal_distance(a: DVec3, b: DVec3) -> f64 {
-    ((a.x - b.x).powi(2) + (a.z - b.z).powi(2)).sqrt()
-}
+/// A point touches the ground within this height of its floor, for a 1.75 m figure: the
+/// criterion of skel's walk tests (docs/walking.md), so that a foot still landing, a few
+/// millimetres up and moving, is not counted as slipping.
+const TOUCH_HEIGHT: f64 = 0.001;
 
-/// Which of the foot's points support in a frame: planted, and lowest.
-fn supporting(points: &[DVec3], planted: &[bool], scale: &Scale) -> Vec<bool> {
+/// Which of the foot's points support in a frame: touching their floor, and the foot's
+/// lowest (within a thousandth of the figure's height).
+fn supporting(points: &[DVec3], floor: &[f64], scale: &Scale) -> Vec<bool> {
     let lowest = points.iter().map(|p| p.y).fold(f64::INFINITY, f64::min);
     let tie = 1e-3 * scale.height;
+    let touch = TOUCH_HEIGHT * scale.height / crate::feet::REFERENCE_HEIGHT;
     points
         .iter()
-        .zip(planted)
-        .map(|(p, &planted)| planted && p.y <= lowest + tie)
+        .zip(floor)
+        .map(|(p, floor)| p.y - floor <= touch && p.y <= lowest + tie)
         .collect()
 }
 
-pub(crate) fn slip(frames: &Frames, feet: &[Foot], scale: &Scale, stride: Option<f64>) -> Slip {
+/// The slip of every support of every foot; `tracks` are the feet's contact points per
+/// frame, `down` whether each foot is down in each frame (its contacts), `floors` each
+/// point's floor.
+pub(crate) fn slip(
+    tracks: &[Vec<Vec<DVec3>>],
+    down: &[Vec<bool>],
+    floors: &[Vec<Vec<f64>>],
+    scale: &Scale,
+    stride: Option<f64>,
+) -> Slip {
     let mut result = Slip::default();
     let mut total = 0.0;
-    for (index, foot) in feet.iter().enumerate() {
-        let count = foot.points_at(frames, 0).len();
-        let planted = crate::feet::planted(frames, foot, scale);
-        // Per point: where its current support began.
+    for (index, ((track, down), floor)) in tracks.iter().zip(down).zip(floors).enumerate() {
+        let count = track[0].len();
+        // Per point: where its current support began, and its farthest from there.
         let mut began: Vec<Option<DVec3>> = vec![None; count];
         let mut worst: Vec<f64> = vec![0.0; count];
-        for f in 0..=frames.frames.len() {
-            let (points, on) = if f < frames.frames.len() {
-                let points = foot.points_at(frames, f);
-                let on = supporting(&points, &planted[f], scale);
-                (points, on)
-            } else {
-                (Vec::new(), vec![false; count])
+        for f in 0..=track.len() {
+            let on = match f < track.len() && down[f] {
+                true => supporting(&track[f], &floor[f], scale),
+                false => vec![false; count],
             };
             for k in 0..count {
                 match (began[k], on[k]) {
-                    (None, true) => began[k] = Some(points[k]),
+                    (None, true) => began[k] = Some(track[f][k]),
                     (Some(start), true) => {
-                        worst[k] = worst[k].max(horizontal_distance(points[k], start));
+                        worst[k] = worst[k].max(horizontal(track[f][k] - start).length());
                         if worst[k] > result.max {
                             result.max = worst[k];
                             result.worst = Some((index, f));
@@ -198,7 +208,7 @@ pub(crate) fn skating(frames: &Frames, feet: &[Foot], scale: &Scale) -> Skating 
                 contact = true;
                 let a = DVec3::from(frames.frames[t].positions[j as usize]);
                 let b = DVec3::from(frames.frames[t + 1].positions[j as usize]);
-                skate |= horizontal_distance(a, b) * frames.fps > scale.skating_speed;
+                skate |= horizontal(a - b).length() * frames.fps > scale.skating_speed;
             }
         }
         result.contact_pairs += contact as usize;

@@ -54,8 +54,10 @@ fn hip_angle(p: f64) -> f64 {
     5.0 + 20.0 * (2.0 * std::f64::consts::PI * p).cos()
 }
 
+/// 5° at 22% of the cycle (mid-stance), 60° at 72% (swing), as people's knees.
 fn knee_angle(p: f64) -> f64 {
-    30.0 * (1.0 - (2.0 * std::f64::consts::PI * p).cos())
+    let wave = (1.0 - (2.0 * std::f64::consts::PI * (p - 0.22)).cos()) / 2.0;
+    5.0 + 55.0 * wave.powi(4)
 }
 
 /// The heel's place along the heading: the stance it is in (or last left) and the next.
@@ -308,8 +310,10 @@ fn skating_counts_the_frame_pairs_with_a_foot_joint_in_contact_moving_fast() {
 #[test]
 fn penetration_segment_drift_and_limit_excursions_are_found_where_they_were_put() {
     let mut frames = standing(20);
+    // The heel sinks 2 cm (which stretches the ankle-heel segment by less than 2 cm) and
+    // the head rises 3 cm off the pelvis: the worst drift is the head's.
     frames.frames[5].positions[6][1] = -0.02;
-    frames.frames[7].positions[12][1] += 0.01;
+    frames.frames[7].positions[12][1] += 0.03;
     frames.frames[9].angles[3] = vec![-7.5];
     let mut limits = Limits {
         ranges: vec![Vec::new(); 13],
@@ -323,7 +327,7 @@ fn penetration_segment_drift_and_limit_excursions_are_found_where_they_were_put(
     assert!((q.penetration.depth - 0.02).abs() < 1e-12);
     assert_eq!(q.penetration.worst, Some(("l_heel".to_string(), 5)));
     assert_eq!(q.penetration.frames_below, 1);
-    assert!((q.segments.max - 0.01).abs() < 1e-12, "{:?}", q.segments);
+    assert!((q.segments.max - 0.03).abs() < 1e-12, "{:?}", q.segments);
     assert_eq!(q.segments.worst, Some(("head".to_string(), 7)));
     let limits = q.limits.unwrap();
     assert_eq!(limits.count, 1);

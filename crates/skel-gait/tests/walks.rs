@@ -4,7 +4,7 @@
 
 use skel_diagnostics::FileId;
 use skel_frames::Frames;
-use skel_gait::{analyze, Limits, Norms, Options};
+use skel_gait::{analyze, Heel, Limits, Norms, Options};
 use skel_sim::{check_moves, run_program, Pose, Processor, RunOptions, ScriptOptions};
 
 fn figure(name: &str) -> skel_model::Figure {
@@ -42,6 +42,33 @@ fn touchdowns(frames: &Frames, j: usize, tol: f64) -> Vec<usize> {
         .collect()
 }
 
+/// The first frame at or after `from` in which a joint is up (above `height`).
+fn first_up(frames: &Frames, j: usize, from: usize, height: f64) -> usize {
+    (from..frames.frames.len())
+        .find(|&f| frames.frames[f].positions[j][1] > height)
+        .unwrap_or(frames.frames.len())
+}
+
+/// Slip as skel-sim's walk tests measure it (a second implementation, by joint names): the
+/// farthest a foot joint drifts horizontally while it stays within 1 mm of the ground.
+fn slip_of_joints_on_the_ground(frames: &Frames, joints: &[&str]) -> f64 {
+    let mut slip: f64 = 0.0;
+    for name in joints {
+        let j = joint(frames, name);
+        let mut anchor: Option<[f64; 3]> = None;
+        for f in &frames.frames {
+            let p = f.positions[j];
+            if p[1] <= 1e-3 {
+                let a = *anchor.get_or_insert(p);
+                slip = slip.max(((p[0] - a[0]).powi(2) + (p[2] - a[2]).powi(2)).sqrt());
+            } else {
+                anchor = None;
+            }
+        }
+    }
+    slip
+}
+
 #[test]
 fn the_human_walk_is_two_feet_with_heel_strikes_where_the_heels_come_down() {
     let (figure, frames) = run("human", "walk steps 8");
@@ -56,33 +83,53 @@ fn the_human_walk_is_two_feet_with_heel_strikes_where_the_heels_come_down() {
         .map(|f| (f.name.as_str(), f.side.as_str()))
         .collect();
     assert_eq!(feet, [("l_ankle", "left"), ("r_ankle", "right")]);
-    assert_eq!(a.feet[0].heel, Some(joint(&frames, "l_heel") as u32));
+    assert_eq!(a.feet[0].heel, Heel::Joint(joint(&frames, "l_heel") as u32));
     assert_eq!(a.feet[0].toe, joint(&frames, "l_toe") as u32);
-    // A heel strike is where the heel reaches the contact height on its way down; the heel
-    // touches the ground itself within a few frames after.
     let contact = a.scale.contact_height;
-    for (foot, heel) in [(0, "l_heel"), (1, "r_heel")] {
+    for (foot, side) in [(0, "l"), (1, "r")] {
+        let (heel, toe) = (
+            joint(&frames, &format!("{side}_heel")),
+            joint(&frames, &format!("{side}_toe")),
+        );
+        // A heel strike lies between the frame the heel comes within the contact height on its
+        // way down and the frame it reaches the ground; the walk lands every step on the heel.
         let strikes = &a.events[foot].heel_strikes;
-        let heel_near = touchdowns(&frames, joint(&frames, heel), contact);
-        assert_eq!(strikes, &heel_near, "{heel}");
-        let heel_on = touchdowns(&frames, joint(&frames, heel), 1e-6);
-        assert_eq!(heel_on.len(), strikes.len());
-        for (s, h) in strikes.iter().zip(&heel_on) {
-            assert!(
-                h >= s && h - s <= 3,
-                "{heel}: strike {s}, on the ground at {h}"
-            );
+        let near = touchdowns(&frames, heel, contact);
+        let on = touchdowns(&frames, heel, 1e-6);
+        assert_eq!(strikes.len(), on.len(), "{side}: {strikes:?} {on:?}");
+        assert_eq!(a.events[foot].initial_contacts, *strikes);
+        for ((s, n), o) in strikes.iter().zip(&near).zip(&on) {
+            assert!(n <= s && s <= o, "{side}: strike {s}, near {n}, on {o}");
+        }
+        // A toe-off is within two frames after the toe first rises from the ground.
+        for &off in &a.events[foot].toe_offs {
+            let up = first_up(&frames, toe, off.saturating_sub(3), 1e-6);
+            assert!(up <= off && off <= up + 2, "{side}: toe-off {off}, toe up at {up}");
         }
     }
     let st = a.spatiotemporal.as_ref().unwrap();
-    // The walk's own step length is 0.70: a stride is two steps.
-    assert!((st.stride_length - 1.4).abs() < 0.07, "{st:?}");
+    // The walk's own step length is 0.70 and its step 18 frames at 30 fps: a stride is two
+    // steps, 1.4 in 1.2 s, 100 steps a minute. The last step, which brings the feet
+    // together, is not steady.
+    assert!((st.stride_length - 1.4).abs() < 0.005, "{st:?}");
+    assert!((st.stride_time - 1.2).abs() < 1e-9, "{st:?}");
+    assert!((st.cadence - 100.0).abs() < 1e-9, "{st:?}");
+    assert_eq!(a.strides.iter().filter(|s| !s.steady).count(), 1);
     let q = &a.quality;
+    let joints = ["l_heel", "l_balloffoot", "l_toe", "r_heel", "r_balloffoot", "r_toe"];
+    let simple = slip_of_joints_on_the_ground(&frames, &joints);
+    assert!(q.slip.max <= simple + 1e-12, "{:?} against {simple}", q.slip);
+    assert!(simple - q.slip.max < 1e-4, "{:?} against {simple}", q.slip);
     assert!(q.slip.max_percent_of_stride.unwrap() < 1.0, "{:?}", q.slip);
     assert!(q.penetration.depth < 1e-3);
     assert_eq!(q.limits.as_ref().unwrap().count, 0);
     assert!(q.segments.max < 1e-9, "{:?}", q.segments);
-    assert_eq!(q.skating.skating_pairs, 0, "{:?}", q.skating);
+    // The skating ratio as the literature defines it counts the swinging foot, which passes
+    // lower than 5 cm (FIXME when the walk lifts its feet higher: docs/gait-analysis.md).
+    assert!(q.skating.ratio > 0.3, "{:?}", q.skating);
+    let score = a.score.as_ref().unwrap();
+    let clearance = score.min_toe_clearance.unwrap();
+    assert!((0.02..0.03).contains(&clearance), "{clearance}");
 }
 
 #[test]
