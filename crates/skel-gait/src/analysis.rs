@@ -167,9 +167,8 @@ fn no_feet(frames: &Frames, scale: &Scale) -> GaitError {
 /// between the two peaks of its swing (after toe-off and before the next contact), or over
 /// the middle half of the swing when it has one peak.
 fn toe_clearances(track: &[Vec<DVec3>], contacts: &[Contact], floor: &[f64]) -> Vec<(usize, f64)> {
-    let clearance = |f: usize| {
-        track[f].iter().map(|p| p.y).fold(f64::INFINITY, f64::min) - floor[f]
-    };
+    let clearance =
+        |f: usize| track[f].iter().map(|p| p.y).fold(f64::INFINITY, f64::min) - floor[f];
     contacts
         .windows(2)
         .filter_map(|pair| {
@@ -271,7 +270,11 @@ fn foot_events_of(contacts: Vec<Contact>, track: &[Vec<DVec3>], floor: &[f64]) -
     FootEvents {
         heel_strikes: starts(true),
         initial_contacts: starts(false),
-        toe_offs: contacts.iter().filter(|c| c.off.is_some()).map(|c| c.end).collect(),
+        toe_offs: contacts
+            .iter()
+            .filter(|c| c.off.is_some())
+            .map(|c| c.end)
+            .collect(),
         toe_clearances: toe_clearances(track, &contacts, floor),
         contacts,
     }

@@ -321,7 +321,11 @@ pub(crate) fn mark_cycles(strides: &mut [Stride], initial_contacts: &[Vec<usize>
             s.cycle = other.iter().filter(|&&f| f > s.start && f < s.end).count() == 1;
         }
     }
-    let mut lengths: Vec<f64> = strides.iter().filter(|s| s.cycle).map(|s| s.length).collect();
+    let mut lengths: Vec<f64> = strides
+        .iter()
+        .filter(|s| s.cycle)
+        .map(|s| s.length)
+        .collect();
     lengths.sort_by(f64::total_cmp);
     let median = lengths.get(lengths.len() / 2).copied().unwrap_or(0.0);
     for s in strides {
@@ -335,9 +339,8 @@ pub(crate) fn spatiotemporal(strides: &[Stride], feet: usize) -> Option<Spatiote
     if strides.is_empty() {
         return None;
     }
-    let mean = |f: fn(&Stride) -> f64| {
-        strides.iter().map(|&s| f(s)).sum::<f64>() / strides.len() as f64
-    };
+    let mean =
+        |f: fn(&Stride) -> f64| strides.iter().map(|&s| f(s)).sum::<f64>() / strides.len() as f64;
     let stride_time = mean(|s| s.time);
     Some(Spatiotemporal {
         strides: strides.len(),

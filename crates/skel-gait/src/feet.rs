@@ -13,8 +13,8 @@
 //!   Contact joints with the same root make one foot.
 //! - A foot's **heel** is a contact joint behind its ankle (in the foot's own forward
 //!   direction) where there is one. Otherwise, when the ankle is low (a plantigrade foot),
-//!   a point made below the ankle, level with the toe in the frame where the ankle is lowest
-//!   (foot flat), carried by the ankle's orientation (a motion-capture foot is
+//!   a point made below the ankle, level with the toe in the frame the foot is flattest
+//!   (its ankle and highest contact joint lowest together), carried by the ankle's orientation (a motion-capture foot is
 //!   `foot toes toes_end`, with no heel); when it is high (a digitigrade foot), none
 //!   ([`Heel`]). Its **toe** is the contact joint farthest ahead of the heel.
 //! - The **leg** is the ankle's parent (knee) and grandparent (hip), when they exist.
@@ -95,8 +95,8 @@ pub struct Foot {
     /// to it, as the clinical foot runs to the metatarsal heads (so the toes' own bending at
     /// push-off is not ankle motion).
     pub ball: u32,
-    /// The foot segment's pitch in the frame the foot is flat (the ankle at its lowest),
-    /// degrees: the ankle angle's zero, as a laboratory's standing trial sets it.
+    /// The foot segment's pitch in the frame the foot is flattest (the ankle and its highest
+    /// contact joint lowest together), degrees: the ankle angle's zero, as a laboratory's standing trial sets it.
     pub flat_pitch: f64,
     /// Every joint of the foot (the ankle's subtree).
     #[serde(skip)]
@@ -255,10 +255,19 @@ fn subtree(parents: &[Option<u32>], root: u32) -> Vec<u32> {
     inside
 }
 
-/// The frame in which the ankle is lowest: the foot is flat.
-fn flat_frame(frames: &Frames, ankle: u32) -> usize {
+/// The frame in which the foot is flattest: the ankle and the highest of its contact joints
+/// are lowest together. (The ankle alone is not enough: it can be as low as in stance while
+/// the heel lands and the toe is still up.)
+fn flat_frame(frames: &Frames, ankle: u32, contacts: &[u32]) -> usize {
+    let raised = |f: usize| {
+        let highest = contacts
+            .iter()
+            .map(|&j| height(frames, f, j))
+            .fold(f64::NEG_INFINITY, f64::max);
+        height(frames, f, ankle) + highest
+    };
     (0..frames.frames.len())
-        .min_by(|&a, &b| height(frames, a, ankle).total_cmp(&height(frames, b, ankle)))
+        .min_by(|&a, &b| raised(a).total_cmp(&raised(b)))
         .unwrap_or(0)
 }
 
@@ -268,7 +277,7 @@ pub(crate) fn horizontal(v: DVec3) -> DVec3 {
 }
 
 fn make_foot(frames: &Frames, parents: &[Option<u32>], ankle: u32, contacts: Vec<u32>) -> Foot {
-    let flat = flat_frame(frames, ankle);
+    let flat = flat_frame(frames, ankle, &contacts);
     let at = |j: u32| DVec3::from(frames.frames[flat].positions[j as usize]);
     let ankle_at = at(ankle);
     // The foot points from the ankle to its farthest contact joint.
@@ -286,14 +295,18 @@ fn make_foot(frames: &Frames, parents: &[Option<u32>], ankle: u32, contacts: Vec
         .copied()
         .filter(|&j| along(j) < 0.0)
         .min_by(|&a, &b| along(a).total_cmp(&along(b)));
-    let plantigrade = ankle_at.y - at(far).y
-        < PLANTIGRADE_SLOPE * horizontal(at(far) - ankle_at).length();
+    let plantigrade =
+        ankle_at.y - at(far).y < PLANTIGRADE_SLOPE * horizontal(at(far) - ankle_at).length();
     let (heel, rear, heel_offset) = match behind {
         Some(h) => (Heel::Joint(h), at(h), DVec3::ZERO),
         None if plantigrade => {
             let point = DVec3::new(ankle_at.x, at(far).y, ankle_at.z);
             let orientation = DQuat::from_array(frames.frames[flat].orientations[ankle as usize]);
-            (Heel::Made, point, orientation.inverse() * (point - ankle_at))
+            (
+                Heel::Made,
+                point,
+                orientation.inverse() * (point - ankle_at),
+            )
         }
         None => (Heel::Raised, ankle_at, DVec3::ZERO),
     };

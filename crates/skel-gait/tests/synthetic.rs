@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 use skel_frames::{FrameData, Frames, JointInfo};
-use skel_gait::{analyze, Limits, Options};
+use skel_gait::{analyze, Heel, Limits, Options};
 
 const FPS: f64 = 100.0;
 /// Frames per stride, stride length, stance frames.
@@ -138,7 +138,7 @@ fn the_walkers_feet_sides_heels_and_toes_are_found_from_the_tree_and_positions()
         .collect();
     assert_eq!(names, [("l_ankle", "left"), ("r_ankle", "right")]);
     for foot in &analysis.feet {
-        assert_eq!(foot.heel, Some(foot.ankle + 2));
+        assert_eq!(foot.heel, Heel::Joint(foot.ankle + 2));
         assert_eq!(foot.toe, foot.ankle + 1);
         assert_eq!(
             (foot.knee, foot.hip),
@@ -216,8 +216,9 @@ fn normalised_hip_and_knee_curves_are_the_constructed_angles() {
 
 #[test]
 fn sagittal_angles_follow_the_clinical_signs() {
-    // One frame by hand: thigh 30° forward, shank 10° back of vertical (knee 40°), the toe
-    // 10° up from the heel: dorsiflexion 10 + 10 = 20°.
+    // One frame by hand: thigh 30° forward, shank 10° back of vertical (knee 40°), the foot
+    // (ankle → toe, the walker's ball) pitched 10° toe up from where it lies flat:
+    // dorsiflexion 10 + 10 = 20°.
     let d = heading();
     let down = |deg: f64| d * deg.to_radians().sin() - DVec3::Y * deg.to_radians().cos();
     let mut frames = walker(2);
@@ -226,7 +227,10 @@ fn sagittal_angles_follow_the_clinical_signs() {
     let knee = hip + down(30.0) * THIGH;
     let ankle = knee + down(-10.0) * SHANK;
     let heel = ankle - DVec3::Y * 0.05;
-    let toe = heel + (d * 10f64.to_radians().cos() + DVec3::Y * 10f64.to_radians().sin()) * FOOT;
+    // Flat, the walker's toe is 0.20 ahead of its ankle and 0.08 below it.
+    let flat = 0.08f64.atan2(0.20) - 10f64.to_radians();
+    let reach = 0.20f64.hypot(0.08);
+    let toe = ankle + (d * flat.cos() - DVec3::Y * flat.sin()) * reach;
     (f[3], f[4], f[5], f[6]) = (
         knee.to_array(),
         ankle.to_array(),
