@@ -41,6 +41,10 @@ pub struct AnalyzeArgs {
     /// The length of one figure unit in metres (gravity in the dimensionless speed).
     #[arg(long, value_name = "M", default_value_t = 1.0, value_parser = parse_positive)]
     pub unit_metres: f64,
+    /// Fail (exit 1) when the frames hold no gait cycle (no foot lands twice), instead of
+    /// reporting what can be measured without one and warning.
+    #[arg(long)]
+    pub require_cycle: bool,
 }
 
 fn parse_finite(text: &str) -> Result<f64, String> {
@@ -169,7 +173,7 @@ fn write_plots(dir: &Path, analysis: &Analysis, norms: Option<&Norms>) -> Result
 
 /// Runs `skelsim analyze`; returns the exit code.
 pub fn run(args: &AnalyzeArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
-    match analyze(args) {
+    match analyze(args, err) {
         Ok(report) => {
             let written = match &args.output {
                 Some(path) => write_atomically(path, report.as_bytes(), None)
@@ -191,11 +195,32 @@ pub fn run(args: &AnalyzeArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 
     }
 }
 
-fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
+/// What a gait cycle is (docs/gait-analysis.md).
+const CYCLE: &str =
+    "a foot's initial contact to its next, the other foot of a biped landing once between";
+
+/// The diagnostic for frames without a gait cycle, with the frames it looked at.
+fn no_cycle(args: &AnalyzeArgs, analysis: &Analysis) -> String {
+    format!(
+        "`{}`: frames 0-{} ({} s): no gait cycle ({CYCLE}), so no stride, cadence, speed or \
+         cycle angles",
+        args.frames.display(),
+        analysis.frames - 1,
+        g((analysis.frames - 1) as f64 / analysis.fps, 3)
+    )
+}
+
+fn analyze(args: &AnalyzeArgs, err: &mut dyn Write) -> Result<String, Failure> {
     let frames = crate::render::read_frames_file(&args.frames)?;
     let options = options(args, &frames)?;
     let analysis = skel_gait::analyze(&frames, &options)
         .map_err(|e| (exit::PROBLEMS, format!("`{}`: {e}", args.frames.display())))?;
+    if analysis.spatiotemporal.is_none() {
+        if args.require_cycle {
+            return Err((exit::PROBLEMS, no_cycle(args, &analysis)));
+        }
+        let _ = writeln!(err, "warning: {}", no_cycle(args, &analysis));
+    }
     if let Some(dir) = &args.plot {
         write_plots(dir, &analysis, options.norms.as_ref())?;
     }
@@ -302,7 +327,7 @@ fn feet_section(t: &mut String, a: &Analysis, frames: &skel_frames::Frames) {
 
 fn spatiotemporal_section(t: &mut String, a: &Analysis) {
     let Some(st) = &a.spatiotemporal else {
-        let _ = writeln!(t, "\nno stride: no foot lands twice");
+        let _ = writeln!(t, "\nno gait cycle: {CYCLE}");
         return;
     };
     let _ = writeln!(t, "\nstrides ({}, means)", st.strides);

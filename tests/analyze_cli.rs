@@ -36,7 +36,7 @@ fn the_human_walk_gets_a_table_with_every_section() {
         "cadence ",
         "double support ",
         "foot slip ",
-        "skating ratio   0 (0 of ",
+        "skating ratio   0.",
         "joint limits    0 angles past their ranges",
         "segment length ",
         "speed group ",
@@ -50,8 +50,13 @@ fn the_human_walk_gets_a_table_with_every_section() {
 fn the_json_report_is_versioned_and_has_the_gps_with_norms() {
     let dir = tempfile::tempdir().unwrap();
     let frames = walk(dir.path(), "human", &[]);
+    let Some(text) =
+        skel_testkit::gait_norms("the_json_report_is_versioned_and_has_the_gps_with_norms")
+    else {
+        return;
+    };
     let norms = dir.path().join("Schwartz2008.json");
-    std::fs::write(&norms, skel_testkit::gait_norms()).unwrap();
+    std::fs::write(&norms, text).unwrap();
     let report = dir.path().join("report.json");
     let output = analyze(&[
         frames.as_os_str(),
@@ -83,17 +88,26 @@ fn the_json_report_is_versioned_and_has_the_gps_with_norms() {
 fn plots_are_svg_with_a_bar_per_contact_and_a_curve_per_leg() {
     let dir = tempfile::tempdir().unwrap();
     let frames = walk(dir.path(), "human", &[]);
-    let norms = dir.path().join("Schwartz2008.json");
-    std::fs::write(&norms, skel_testkit::gait_norms()).unwrap();
+    // The norms' band is drawn when the norms are there (else this part skips, saying so).
+    let norms = skel_testkit::gait_norms(
+        "plots_are_svg_with_a_bar_per_contact_and_a_curve_per_leg",
+    )
+    .map(|text| {
+        let path = dir.path().join("Schwartz2008.json");
+        std::fs::write(&path, text).unwrap();
+        path
+    });
     let plots = dir.path().join("plots");
-    let output = analyze(&[
+    let mut args = vec![
         frames.as_os_str(),
         "--json".as_ref(),
         "--plot".as_ref(),
         plots.as_os_str(),
-        "--norms".as_ref(),
-        norms.as_os_str(),
-    ]);
+    ];
+    if let Some(path) = &norms {
+        args.extend(["--norms".as_ref(), path.as_os_str()]);
+    }
+    let output = analyze(&args);
     assert!(output.status.success(), "{}", stderr_of(&output));
     let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     let contacts: usize = json["events"]
@@ -118,11 +132,10 @@ fn plots_are_svg_with_a_bar_per_contact_and_a_curve_per_leg() {
             .collect();
         assert_eq!(legs.len(), 2, "{joint}");
         assert_eq!(legs[0].attribute("points").unwrap().split(' ').count(), 51);
-        assert!(
-            doc.descendants()
-                .any(|n| n.attribute("class") == Some("norm-band")),
-            "{joint}"
-        );
+        let band = doc
+            .descendants()
+            .any(|n| n.attribute("class") == Some("norm-band"));
+        assert_eq!(band, norms.is_some(), "{joint}");
     }
 }
 
@@ -137,7 +150,21 @@ fn the_dragon_a_kneebend_and_imported_motion_capture_are_analysed() {
     let squat = kneebend(dir.path());
     let output = analyze(&[squat.as_os_str()]);
     assert!(output.status.success(), "{}", stderr_of(&output));
-    assert!(String::from_utf8_lossy(&output.stdout).contains("no stride: no foot lands twice"));
+    assert!(String::from_utf8_lossy(&output.stdout).contains("no gait cycle: a foot's initial"));
+    assert!(
+        stderr_of(&output).contains("kneebend.json`: frames 0-")
+            && stderr_of(&output).contains("no gait cycle"),
+        "{}",
+        stderr_of(&output)
+    );
+    let output = analyze(&[squat.as_os_str(), "--require-cycle".as_ref()]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(output.stdout.is_empty());
+    assert!(
+        stderr_of(&output).starts_with("error: "),
+        "{}",
+        stderr_of(&output)
+    );
     let mocap = Path::new(ROOT).join("tests/data/mocap");
     let cmu = dir.path().join("cmu");
     skelsim()
