@@ -81,11 +81,11 @@ fn walker_frame(frame: usize) -> FrameData {
     let travel = STRIDE * frame as f64 / T as f64;
     positions[0] = d * travel + DVec3::Y * 0.95;
     positions[1] = positions[0] - DVec3::Y * 0.05;
-    for leg in 0..2 {
+    for (leg, first) in FIRST_CONTACT.iter().enumerate() {
         let base = 2 + 5 * leg;
         let lateral = if leg == 0 { 0.1 } else { -0.1 };
         let (along, lift) = heel_along(frame, leg);
-        let since = (frame + T - FIRST_CONTACT[leg]) % T;
+        let since = (frame + T - first) % T;
         // The heel lands first and the toe leaves last: the other end is raised then.
         let (heel_up, toe_up) = match since {
             0 => (0.0, 0.06),
