@@ -5,7 +5,6 @@ use crate::exit;
 use crate::files::write_atomically;
 use skel_gait::plot::{self, Joint};
 use skel_gait::{Analysis, Heel, Limits, Norms, Options};
-use skel_report::SourceMap;
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -68,28 +67,15 @@ fn limits_of(
     coords: Option<&Path>,
     frames: &skel_frames::Frames,
 ) -> Result<Limits, Failure> {
-    let mut map = SourceMap::new();
-    let loaded =
-        crate::sim::load_figure(&mut map, figure, coords).map_err(|m| (exit::USAGE_OR_IO, m))?;
-    if loaded.checked.has_errors() {
-        let text = skel_report::render(
-            &loaded.checked.diagnostics,
-            &map,
-            skel_report::Format::Short,
-        );
-        return Err((
-            exit::PROBLEMS,
-            format!("`{}` has errors:\n{}", loaded.name, text.trim_end()),
-        ));
-    }
-    let figure = &loaded.checked.figure;
+    let (name, figure) = crate::sim::load_valid_figure(figure, coords)?;
+    let figure = &figure;
     let infos = skel_frames::joint_infos(figure);
     if infos.len() != frames.joints.len() {
         return Err((
             exit::PROBLEMS,
             format!(
                 "`{}` has {} joints and the frames {}: not the frames' figure",
-                loaded.name,
+                name,
                 infos.len(),
                 frames.joints.len()
             ),
@@ -105,7 +91,7 @@ fn limits_of(
             exit::PROBLEMS,
             format!(
                 "`{}` is not the frames' figure: joint {j} is `{}` (axes {:?}) in the figure and `{}` (axes {:?}) in the frames",
-                loaded.name, a.name, a.axes, b.name, b.axes
+                name, a.name, a.axes, b.name, b.axes
             ),
         ));
     }

@@ -7,7 +7,6 @@ use skel_frames::{read_frames, Frames};
 use skel_render::raster;
 use skel_render::scene::{Layout, Renderer};
 use skel_render::{Style, View};
-use skel_report::SourceMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -91,21 +90,7 @@ pub fn read_frames_file(input: &Path) -> Result<Frames, (i32, String)> {
 
 /// A figure's initial pose as one frame.
 fn figure_frames(input: &Path) -> Result<Frames, (i32, String)> {
-    let mut map = SourceMap::new();
-    let loaded =
-        crate::sim::load_figure(&mut map, input, None).map_err(|m| (exit::USAGE_OR_IO, m))?;
-    if loaded.checked.has_errors() {
-        let text = skel_report::render(
-            &loaded.checked.diagnostics,
-            &map,
-            skel_report::Format::Short,
-        );
-        return Err((
-            exit::PROBLEMS,
-            format!("`{}` has errors:\n{}", loaded.name, text.trim_end()),
-        ));
-    }
-    let figure = loaded.checked.figure;
+    let (_, figure) = crate::sim::load_valid_figure(input, None)?;
     let sim = skel_sim::Processor::new(figure.clone())
         .map_err(|e| (exit::PROBLEMS, format!("the figure cannot be drawn: {e:?}")))?;
     let mut frames = Frames::new(&figure, 30.0);

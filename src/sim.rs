@@ -116,6 +116,30 @@ pub fn load_figure(
     Ok(LoadedFigure { checked, name })
 }
 
+/// Loads a figure ([`load_figure`]) for a command that only reads it (render, analyze):
+/// its name and checked figure, or the exit code and message (2 for the files, 1 with the
+/// figure's errors in short form).
+pub fn load_valid_figure(
+    figure: &Path,
+    coords: Option<&Path>,
+) -> Result<(String, skel_model::Figure), (i32, String)> {
+    let mut map = SourceMap::new();
+    let loaded =
+        load_figure(&mut map, figure, coords).map_err(|m| (crate::exit::USAGE_OR_IO, m))?;
+    if loaded.checked.has_errors() {
+        let text = skel_report::render(
+            &loaded.checked.diagnostics,
+            &map,
+            skel_report::Format::Short,
+        );
+        return Err((
+            crate::exit::PROBLEMS,
+            format!("`{}` has errors:\n{}", loaded.name, text.trim_end()),
+        ));
+    }
+    Ok((loaded.name, loaded.checked.figure))
+}
+
 /// Decodes, registers and checks a script against a figure.
 pub fn check_script_bytes(
     map: &mut SourceMap,
