@@ -8,6 +8,7 @@
 //! programs decide what reaches standard output and error, and with which exit status.
 #![allow(clippy::print_stdout, clippy::print_stderr, clippy::exit)]
 
+pub mod analyze;
 pub mod check;
 pub mod export;
 pub mod files;
