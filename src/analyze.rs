@@ -2,7 +2,7 @@
 //! as versioned JSON (`--json`), and as SVG plots (`--plot DIR`). docs/gait-analysis.md.
 
 use crate::exit;
-use crate::files::write_atomically;
+use crate::files::{outputs_are_safe, write_atomically, Role};
 use skel_gait::plot::{self, Joint};
 use skel_gait::{Analysis, Heel, Limits, Norms, Options};
 use std::fmt::Write as _;
@@ -147,7 +147,7 @@ fn write_plots(dir: &Path, analysis: &Analysis, norms: Option<&Norms>) -> Result
     }
     for (name, svg) in pictures {
         let path = dir.join(name);
-        write_atomically(&path, svg.as_bytes(), None).map_err(|e| {
+        write_atomically(&path, svg.as_bytes()).map_err(|e| {
             (
                 exit::USAGE_OR_IO,
                 format!("cannot write `{}`: {e}", path.display()),
@@ -159,10 +159,23 @@ fn write_plots(dir: &Path, analysis: &Analysis, norms: Option<&Norms>) -> Result
 
 /// Runs `skelsim analyze`; returns the exit code.
 pub fn run(args: &AnalyzeArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
+    if let Some(output) = &args.output {
+        let mut inputs = vec![Role::new("the frames", &args.frames)];
+        for (what, path) in [
+            ("the figure", &args.figure),
+            ("the figure's coordinates", &args.coords),
+            ("the norms", &args.norms),
+        ] {
+            inputs.extend(path.as_deref().map(|p| Role::new(what, p)));
+        }
+        if !outputs_are_safe(&inputs, &[Role::new("-o", output)], err) {
+            return exit::USAGE_OR_IO;
+        }
+    }
     match analyze(args, err) {
         Ok(report) => {
             let written = match &args.output {
-                Some(path) => write_atomically(path, report.as_bytes(), None)
+                Some(path) => write_atomically(path, report.as_bytes())
                     .map_err(|e| format!("cannot write `{}`: {e}", path.display())),
                 None => out.write_all(report.as_bytes()).map_err(|e| e.to_string()),
             };

@@ -242,8 +242,16 @@ fn bad_input_gets_a_message_with_the_place_and_exit_1() {
         .write_stdin("frame 3\n")
         .assert()
         .success();
+    // Its lowest joint stands in for a foot; with no gait cycle the report says so (exit 0,
+    // slip and penetration still measured) and leaves the cycle's figures out.
     let output = analyze(&[hand.as_os_str()]);
-    eprintln!("hand: {}", stderr_of(&output));
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    assert!(
+        stderr_of(&output).contains("no gait cycle"),
+        "{}",
+        stderr_of(&output)
+    );
+    assert!(!String::from_utf8_lossy(&output.stdout).contains("cadence "));
     // Frames of another figure than --figure.
     let output = analyze(&[frames.as_os_str(), "--figure".as_ref(), "dragon".as_ref()]);
     assert_eq!(output.status.code(), Some(1));
@@ -254,4 +262,20 @@ fn bad_input_gets_a_message_with_the_place_and_exit_1() {
     );
     let output = analyze(&["missing.json".as_ref()]);
     assert_eq!(output.status.code(), Some(2));
+}
+
+/// Issue 13 item 4: the report never overwrites the frames it reads.
+#[test]
+fn the_report_cannot_be_written_over_its_own_frames() {
+    let dir = tempfile::tempdir().unwrap();
+    let frames = walk(dir.path(), "human", &[]);
+    let before = std::fs::read(&frames).unwrap();
+    let output = analyze(&[frames.as_os_str(), "-o".as_ref(), frames.as_os_str()]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr_of(&output));
+    assert!(
+        stderr_of(&output).contains("the frames"),
+        "{}",
+        stderr_of(&output)
+    );
+    assert_eq!(std::fs::read(&frames).unwrap(), before);
 }
