@@ -166,11 +166,12 @@ async function reportStartFailure(command) {
   );
   if (choice === 'Open Settings') {
     // skel.server.path is machine-overridable: in a remote window the User tab does not show
-    // it, the Remote tab does.
+    // it, the Remote tab does. The query goes in an object: openRemoteSettings drops a string
+    // argument (it opened on an empty search), and openSettings takes either.
     const remote = vscode.env.remoteName !== undefined;
     await vscode.commands.executeCommand(
       remote ? 'workbench.action.openRemoteSettings' : 'workbench.action.openSettings',
-      'skel.server.path',
+      { query: 'skel.server.path' },
     );
   }
 }

@@ -215,7 +215,7 @@ test('a server that is not installed is reported once, and a restart can try aga
   assert.doesNotMatch(w.errors[0].message, /`/, 'notifications show backticks as they are');
   assert.deepEqual(w.errors[0].items, ['Open Settings']);
   await until(() => w.executed.length > 0, 'Open Settings');
-  assert.deepEqual(w.executed, [['workbench.action.openSettings', 'skel.server.path']]);
+  assert.deepEqual(w.executed, [['workbench.action.openSettings', { query: 'skel.server.path' }]]);
   assert.ok(w.channels[0].lines.some((l) => l.startsWith('error:') && l.includes('not an executable')));
   // The user points the setting at a server; the restart that follows starts it.
   w.changeSetting('server.path', '/usr/local/bin/skel-lsp');
@@ -236,7 +236,7 @@ test('in a remote window, Open Settings goes to the Remote tab (the setting is m
   const w = load({ failing: new Set(['skel-lsp']), choice: 'Open Settings', remoteName: 'ssh-remote' });
   await w.extension.activate(w.context);
   await until(() => w.executed.length > 0, 'Open Settings');
-  assert.deepEqual(w.executed, [['workbench.action.openRemoteSettings', 'skel.server.path']]);
+  assert.deepEqual(w.executed, [['workbench.action.openRemoteSettings', { query: 'skel.server.path' }]]);
 });
 
 test('a server that fails as it starts adds no notification to the client library\'s', async () => {
