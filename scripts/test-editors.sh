@@ -12,6 +12,9 @@ cd "$(dirname "$0")/.."
 root=$PWD
 failed=()
 
+# shellcheck source=lib/apt.sh
+source scripts/lib/apt.sh
+
 section() { printf '\n== %s\n' "$*"; }
 
 # Copies every skeleton and coordinate file of the repository that skelfmt formats into
@@ -85,12 +88,7 @@ echo "tree-sitter grammars: $((SECONDS - started)) s"
 
 section "Neovim recipe (editors/neovim)"
 if ! command -v nvim >/dev/null 2>&1; then
-  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
-    echo "nvim is missing: installing Debian's neovim package"
-    export DEBIAN_FRONTEND=noninteractive
-    apt-get install -y neovim >/dev/null || { apt-get update >/dev/null && apt-get install -y neovim >/dev/null; } ||
-      echo "apt-get could not install neovim"
-  fi
+  apt_install neovim || true
 fi
 if command -v nvim >/dev/null 2>&1; then
   nvim --version | head -1

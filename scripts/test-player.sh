@@ -11,18 +11,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 
+# shellcheck source=lib/apt.sh
+source scripts/lib/apt.sh
 # shellcheck source=lib/skelsim.sh
 source scripts/lib/skelsim.sh
 
 printf '\n== Chromium\n'
 chromium_bin="${CHROMIUM:-/usr/bin/chromium}"
 if [ ! -x "$chromium_bin" ]; then
-  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
-    echo "chromium is missing: installing Debian's chromium package"
-    export DEBIAN_FRONTEND=noninteractive
-    apt-get install -y chromium >/dev/null || { apt-get update >/dev/null && apt-get install -y chromium >/dev/null; } ||
-      echo "apt-get could not install chromium" >&2
-  fi
+  apt_install chromium || true
 fi
 if [ ! -x "$chromium_bin" ]; then
   if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
