@@ -17,7 +17,10 @@
 //! merges well-formed constructs into one token each (`lexer/merge.rs`). A lexer made with
 //! [`Lexer::new`] gives every other user the plain token stream.
 
+mod compare;
 mod merge;
+
+pub use compare::{compare_lexemes, Difference, DifferenceKind};
 
 pub(crate) use merge::{
     compound_part, label_at, merged_decl_words, merged_limb_names, CompoundPart, MergedCompounds,
@@ -485,16 +488,30 @@ fn word_or_bad_char(text: &str, at: usize) -> (usize, Tok) {
 }
 
 /// Skips white space and comments from `at`, as [`Lexer`] does but recording nothing.
-pub(crate) fn skip_trivia_silently(text: &str, mut at: usize) -> usize {
+#[inline]
+pub(crate) fn skip_trivia_silently(text: &str, at: usize) -> usize {
+    skip_trivia_noting(text, at, |_, _| {})
+}
+
+/// Skips white space and comments from `at`, as [`Lexer`] does, telling `comment` where each
+/// comment starts and ends.
+#[inline]
+pub(crate) fn skip_trivia_noting(
+    text: &str,
+    mut at: usize,
+    mut comment: impl FnMut(usize, usize),
+) -> usize {
     let bytes = text.as_bytes();
     loop {
         at = skip_ascii_space(bytes, at);
         match bytes.get(at) {
             Some(b'/') if bytes.get(at + 1) == Some(&b'*') => {
+                let start = at;
                 at = match find_pair(&bytes[at + 2..], b'*', b'/') {
                     Some(i) => at + 2 + i + 2,
                     None => bytes.len(),
-                }
+                };
+                comment(start, at);
             }
             Some(&b) if b >= 0x80 && char_at(text, at).is_whitespace() => {
                 at += char_at(text, at).len_utf8()
