@@ -7,7 +7,7 @@
 //! - **The meaning is kept**: the checked model of the output equals the input's.
 //! - **Never damages a file**: a file with syntax errors is refused (its diagnostics are
 //!   returned), and every output is verified — the same tokens, the same comments — before
-//!   it is returned; a failed verification is an error, never a changed file.
+//!   it is returned ([`verify`]); a failed verification is an error, never a changed file.
 //! - **The file's own line endings**, throughout: those of its first line break (see
 //!   [`LineEnding`]), comments and `skelfmt: off` regions included.
 //! - Never panics, never recurses on the file's depth.
@@ -32,8 +32,9 @@ pub use numbers::canonical as canonical_number;
 pub use options::{FormatOptions, MAX_INDENT_LEVELS};
 
 use skel_diagnostics::{Code, Diagnostic, FileId, Label, Span};
-use skel_syntax::token::{Comment, WordKind};
-use skel_syntax::tree::{CoordsTree, NodeId, NodeKind, SkelTree, TopItem, Word};
+use skel_syntax::lexer::DifferenceKind;
+use skel_syntax::token::{Tok, WordKind};
+use skel_syntax::tree::{NodeKind, TopItem};
 
 /// Which language a text is in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -180,7 +181,7 @@ fn layout(
             }
             let (out, spans) = skeleton::format(text, &parsed.tree, options, ranges);
             let tree = &parsed.tree;
-            verify_skeleton(text, tree, &out)?;
+            verify(text, &out)?;
             let mut c = Constructs::new();
             if ranges {
                 c.extend(
@@ -205,7 +206,7 @@ fn layout(
                 return Err(FormatError::Syntax(errors));
             }
             let (out, spans) = coords::format(text, &parsed.tree, options);
-            verify_coords(text, &parsed.tree, &out)?;
+            verify(text, &out)?;
             let c = parsed
                 .tree
                 .entries
@@ -219,110 +220,53 @@ fn layout(
     Ok((out, constructs))
 }
 
-/// The output must parse with no syntax errors to the same tree as the input — the same
-/// top-level items, declarations (names and words, numbers compared by their canonical
-/// spelling) and description nodes, in the same order — and have the same comments, in the
-/// same order. A file without syntax errors has every token in its tree, so this is "the
-/// same tokens"; comparing trees reuses the input's parse instead of lexing both texts again.
-fn verify_skeleton(input: &str, a: &SkelTree, output: &str) -> Result<(), FormatError> {
-    let parsed = skel_syntax::parse_skeleton(output, FileId(0));
-    if !skeleton_errors(output, &parsed).is_empty() {
-        return Err(FormatError::Internal("the output does not parse".into()));
+/// Verifies that `output` is `input` laid out again, as [`format`] does before it returns
+/// anything: the same tokens in the same order (a number may be respelt, to the same
+/// canonical spelling: [`canonical_number`]) and the same comments in the same order (each
+/// with the same text, but for the style of its line breaks). White space is all that may
+/// differ.
+///
+/// Every parser reads only the tokens' kinds and texts, so the same tokens are the same
+/// parse: the same tree, the same diagnostics (none, for a file that formats) and, checked,
+/// the same figure — its joints, axes, ranges, tree and, in a coordinate file, its
+/// positions. The two texts are compared in one pass over both, without parsing either or
+/// building their tokens (`skel_syntax::lexer::compare_lexemes`); the re-parse and tree
+/// comparison that this replaces cost as much as formatting (docs/performance.md).
+///
+/// The error, [`FormatError::Internal`], says where the texts first differ.
+pub fn verify(input: &str, output: &str) -> Result<(), FormatError> {
+    if output.len() > skel_syntax::MAX_FILE_LEN {
+        return Err(FormatError::Internal(format!(
+            "the output is {} bytes long, more than skel reads",
+            output.len()
+        )));
     }
-    let b = &parsed.tree;
-    let (x, y) = (|s: Span| &input[s.range()], |s: Span| &output[s.range()]);
-    if a.top != b.top || a.decls.len() != b.decls.len() || a.nodes.len() != b.nodes.len() {
-        return Err(FormatError::Internal(
-            "the output has other items than the input".into(),
-        ));
-    }
-    for (i, (d, e)) in a.decls.iter().zip(&b.decls).enumerate() {
-        if x(d.name) != y(e.name)
-            || d.semi.is_some() != e.semi.is_some()
-            || !same_words(input, a.decl_words(d), output, b.decl_words(e))
-        {
-            return Err(differs("declaration", i, x(d.span), y(e.span)));
-        }
-    }
-    for (i, (n, m)) in a.nodes.iter().zip(&b.nodes).enumerate() {
-        let same = a.children(i as NodeId) == b.children(i as NodeId)
-            && match (n.kind, m.kind) {
-                (NodeKind::Joint, NodeKind::Joint) => x(n.span) == y(m.span),
-                (NodeKind::Compound { closed: f, .. }, NodeKind::Compound { closed: g, .. }) => {
-                    let head = |t: &SkelTree| t.compound(i as NodeId).and_then(|c| c.head);
-                    head(a).map(x) == head(b).map(y) && f == g
-                }
-                (NodeKind::Limb { closed: c }, NodeKind::Limb { closed: d }) => c == d,
-                (NodeKind::Decl(d), NodeKind::Decl(e)) => d == e,
-                (NodeKind::Stray(k), NodeKind::Stray(l)) => k == l && x(n.span) == y(m.span),
-                _ => false,
-            };
-        if !same {
-            return Err(differs("description node", i, x(n.span), y(m.span)));
-        }
-    }
-    same_comments(input, &a.comments, output, &b.comments)
-}
-
-/// [`verify_skeleton`] for coordinate files: the same lines, values and comments.
-fn verify_coords(input: &str, a: &CoordsTree, output: &str) -> Result<(), FormatError> {
-    let parsed = skel_syntax::parse_coords(output, FileId(0));
-    if !coords_errors(output, &parsed).is_empty() {
-        return Err(FormatError::Internal("the output does not parse".into()));
-    }
-    let b = &parsed.tree;
-    let (x, y) = (|s: Span| &input[s.range()], |s: Span| &output[s.range()]);
-    if a.entries.len() != b.entries.len() || a.strays.len() != b.strays.len() {
-        return Err(FormatError::Internal(
-            "the output has other lines than the input".into(),
-        ));
-    }
-    for (i, (d, e)) in a.entries.iter().zip(&b.entries).enumerate() {
-        if x(d.name) != y(e.name)
-            || d.semi.is_some() != e.semi.is_some()
-            || !same_words(input, a.entry_words(d), output, b.entry_words(e))
-        {
-            return Err(differs("line", i, x(d.span), y(e.span)));
-        }
-    }
-    same_comments(input, &a.comments, output, &b.comments)
-}
-
-fn differs(what: &str, i: usize, before: &str, after: &str) -> FormatError {
-    FormatError::Internal(format!(
-        "{what} {i} differs after formatting: {before:?} became {after:?}"
-    ))
-}
-
-/// The same words: kinds and texts, numbers by their canonical spelling.
-fn same_words(a_text: &str, a: &[Word], b_text: &str, b: &[Word]) -> bool {
-    a.len() == b.len()
-        && a.iter().zip(b).all(|(v, w)| {
-            let (s, t) = (&a_text[v.span.range()], &b_text[w.span.range()]);
-            v.kind == w.kind
-                && (s == t
-                    || (v.kind == WordKind::Number
-                        && numbers::canonical_cow(s) == numbers::canonical_cow(t)))
-        })
-}
-
-fn same_comments(
-    a_text: &str,
-    a: &[Comment],
-    b_text: &str,
-    b: &[Comment],
-) -> Result<(), FormatError> {
-    let same = a.len() == b.len()
-        && a.iter().zip(b).all(|(x, y)| {
-            line_endings::same_but_line_endings(&a_text[x.span.range()], &b_text[y.span.range()])
-        });
-    if same {
-        Ok(())
-    } else {
-        Err(FormatError::Internal(
-            "a comment changed or moved out of order".into(),
-        ))
-    }
+    let same_number = |(s_kind, s): (Tok, &str), (t_kind, t): (Tok, &str)| {
+        s_kind == Tok::Number
+            && t_kind == Tok::Number
+            && numbers::canonical_cow(s) == numbers::canonical_cow(t)
+    };
+    let difference = match skel_syntax::lexer::compare_lexemes(
+        input,
+        output,
+        same_number,
+        line_endings::same_but_line_endings,
+    ) {
+        Ok(()) => return Ok(()),
+        Err(d) => d,
+    };
+    let line = |text: &str, at: usize| text[..at].bytes().filter(|&b| b == b'\n').count() + 1;
+    let what = match difference.kind {
+        DifferenceKind::Token => "a token differs",
+        DifferenceKind::Comment => "a comment changed, moved out of order or went missing",
+    };
+    Err(FormatError::Internal(format!(
+        "{what} after formatting: {:?} (line {}) became {:?} (line {})",
+        &input[difference.a.clone()],
+        line(input, difference.a.start),
+        &output[difference.b.clone()],
+        line(output, difference.b.start),
+    )))
 }
 
 /// Formats the smallest whole construct containing `range` (a declaration, a coordinate
