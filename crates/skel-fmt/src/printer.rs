@@ -65,15 +65,7 @@ pub(crate) fn classify(text: &str, comments: &[Comment]) -> Vec<CommentInfo> {
                 .position(|b| !b.is_ascii_whitespace())
                 .unwrap_or(after.len());
             let newline_after = next == after.len() || after[..next].contains(&b'\n');
-            let body = text[start..end]
-                .trim_start_matches("/*")
-                .trim_end_matches("*/")
-                .trim();
-            let directive = match body {
-                "skelfmt: off" => Some(false),
-                "skelfmt: on" => Some(true),
-                _ => None,
-            };
+            let directive = directive(&text[start..end]);
             CommentInfo {
                 start,
                 end,
@@ -84,6 +76,27 @@ pub(crate) fn classify(text: &str, comments: &[Comment]) -> Vec<CommentInfo> {
             }
         })
         .collect()
+}
+
+/// `Some(false)` for a `/* skelfmt: off */` comment, `Some(true)` for `/* skelfmt: on */`
+/// (white space around the words allowed), `None` for any other.
+///
+/// Every leading `/*` and trailing `*/` is taken off, as `trim_start_matches` and
+/// `trim_end_matches` would, without their substring searchers (set up for each comment,
+/// they were a tenth of the layout's time).
+fn directive(comment: &str) -> Option<bool> {
+    let mut body = comment;
+    while let Some(rest) = body.strip_prefix("/*") {
+        body = rest;
+    }
+    while let Some(rest) = body.strip_suffix("*/") {
+        body = rest;
+    }
+    match body.trim() {
+        "skelfmt: off" => Some(false),
+        "skelfmt: on" => Some(true),
+        _ => None,
+    }
 }
 
 /// Prefix sums over the comments, to ask "how wide are / do any force a break among the

@@ -68,11 +68,11 @@ fn measure(text: &str, tree: &SkelTree, index: &CommentIndex) -> Measure {
         tok[id] = match node.kind {
             NodeKind::Compound { .. } => {
                 let head = tree.compound(id as NodeId).and_then(|c| c.head);
-                let head = head.map_or(0, |h| text[h.range()].chars().count() + 1);
+                let head = head.map_or(0, |h| chars(&text[h.range()]) + 1);
                 5 + head + kids_tok + 4
             }
             NodeKind::Limb { .. } => 2 + kids_tok.saturating_sub(1),
-            _ => text[node.span.range()].chars().count(),
+            _ => chars(&text[node.span.range()]),
         };
         let (s, e) = (node.span.start as usize, node.span.end as usize);
         let (width, forces) = match node.kind {
@@ -131,8 +131,11 @@ fn decl_row(
     })
 }
 
+/// The characters of a short text (a name, a number), which is its bytes but UTF-8's
+/// continuation bytes: `chars().count()` pays, for every name, the set-up of a path made for
+/// long texts.
 fn chars(s: &str) -> usize {
-    s.chars().count()
+    s.bytes().filter(|&b| (b as i8) >= -0x40).count()
 }
 
 /// Finds the `:` after a declaration's name (only white space and comments come between).
