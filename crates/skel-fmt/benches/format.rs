@@ -9,11 +9,14 @@
 //! - `format/N`: `skel_fmt::format_skeleton` (which checks the input for syntax errors, lays
 //!   it out and verifies the output), throughput in bytes of input, so the report is MB/s;
 //!   the three sizes show whether time grows linearly;
+//! - `verify/N`: `skel_fmt::verify` alone, the part of `format/N` that proves the output is
+//!   the input laid out again (the same tokens, every comment), on the input and its
+//!   formatted text; `format/N` minus `verify/N` is the parse and the layout;
 //! - `parse/N`: `skel_syntax::parse_skeleton` alone on the same text, for the ratio of
 //!   formatting to parsing.
 //!
-//! The requirement: at least 20 MB/s, aiming at 100 MB/s. Sample counts are small (10) so the
-//! run takes a minute or two.
+//! The requirement: at least 100 MB/s. Sample counts are small (10) so the run takes a
+//! minute or two.
 
 // A benchmark reports what it measures on stderr; the print lints are for libraries.
 #![allow(clippy::print_stderr)]
@@ -75,6 +78,8 @@ fn with_comments(skel: &str) -> String {
 struct Input {
     label: &'static str,
     text: String,
+    /// `text` formatted, for `verify`.
+    formatted: String,
 }
 
 fn inputs() -> Vec<Input> {
@@ -100,44 +105,46 @@ fn inputs() -> Vec<Input> {
                 text.len(),
                 out.len()
             );
-            Input { label, text }
+            Input {
+                label,
+                text,
+                formatted: out,
+            }
         })
         .collect()
+}
+
+/// Runs `work` on every input as one group, throughput in bytes of input (MB/s).
+fn group<R>(c: &mut Criterion, name: &str, inputs: &[Input], work: impl Fn(&Input) -> R) {
+    let mut group = c.benchmark_group(name);
+    group
+        .sample_size(10)
+        .sampling_mode(SamplingMode::Flat)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(5));
+    for input in inputs {
+        group.throughput(Throughput::Bytes(input.text.len() as u64));
+        group.bench_with_input(
+            BenchmarkId::from_parameter(input.label),
+            input,
+            |b, input| b.iter(|| work(black_box(input))),
+        );
+    }
+    group.finish();
 }
 
 fn bench(c: &mut Criterion) {
     let inputs = inputs();
     let options = FormatOptions::default();
-    let mut group = c.benchmark_group("format");
-    group
-        .sample_size(10)
-        .sampling_mode(SamplingMode::Flat)
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(5));
-    for input in &inputs {
-        group.throughput(Throughput::Bytes(input.text.len() as u64));
-        group.bench_with_input(
-            BenchmarkId::from_parameter(input.label),
-            &input.text,
-            |b, text| b.iter(|| skel_fmt::format_skeleton(black_box(text), &options).unwrap()),
-        );
-    }
-    group.finish();
-    let mut group = c.benchmark_group("parse");
-    group
-        .sample_size(10)
-        .sampling_mode(SamplingMode::Flat)
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(5));
-    for input in &inputs {
-        group.throughput(Throughput::Bytes(input.text.len() as u64));
-        group.bench_with_input(
-            BenchmarkId::from_parameter(input.label),
-            &input.text,
-            |b, text| b.iter(|| skel_syntax::parse_skeleton(black_box(text), FileId(0))),
-        );
-    }
-    group.finish();
+    group(c, "format", &inputs, |input| {
+        skel_fmt::format_skeleton(&input.text, &options).unwrap()
+    });
+    group(c, "verify", &inputs, |input| {
+        skel_fmt::verify(&input.text, &input.formatted).unwrap()
+    });
+    group(c, "parse", &inputs, |input| {
+        skel_syntax::parse_skeleton(&input.text, FileId(0))
+    });
 }
 
 criterion_group!(benches, bench);
