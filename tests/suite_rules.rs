@@ -4,7 +4,8 @@
 //!   their terms);
 //! - every property test takes its configuration from `skel_testkit::property_config` (a
 //!   fixed seed) and is listed in `scripts/soak.sh`, which runs them from random seeds;
-//! - every fuzz target is run by `scripts/fuzz.sh`.
+//! - every fuzz target is built, seeded and run by `scripts/fuzz.sh`, outside the main
+//!   workspace.
 
 use std::path::{Path, PathBuf};
 
@@ -138,4 +139,48 @@ fn every_property_test_has_a_fixed_seed_and_is_soaked() {
         !runs("soak.sh") && !runs("fuzz.sh") && !runs("cargo fuzz") && !runs("+nightly"),
         "the soak and the fuzzing are not part of the test command"
     );
+}
+
+/// The fuzz targets in `fuzz/fuzz_targets/`, by name.
+fn fuzz_targets() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(root().join("fuzz/fuzz_targets"))
+        .expect("fuzz/fuzz_targets")
+        .flatten()
+        .filter_map(|e| {
+            let name = e.file_name().into_string().ok()?;
+            name.strip_suffix(".rs").map(str::to_string)
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn every_fuzz_target_is_built_and_run_by_the_fuzz_script() {
+    let targets = fuzz_targets();
+    assert!(targets.len() >= 5, "{targets:?}");
+    let manifest = std::fs::read_to_string(root().join("fuzz/Cargo.toml")).unwrap();
+    let script = std::fs::read_to_string(root().join("scripts/fuzz.sh")).unwrap();
+    let default_run = script
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("((${#targets[@]})) || targets=("))
+        .expect("scripts/fuzz.sh names the targets it runs by default");
+    for t in &targets {
+        assert!(
+            manifest.contains(&format!("name = \"{t}\"\npath = \"fuzz_targets/{t}.rs\"")),
+            "fuzz/Cargo.toml has no [[bin]] for fuzz_targets/{t}.rs"
+        );
+        assert!(
+            default_run.split([' ', ')']).any(|w| w == t) && script.contains(&format!("[{t}]=")),
+            "scripts/fuzz.sh does not run the fuzz target `{t}` (with its max_len and dictionary)"
+        );
+        assert!(
+            script.contains(&format!("seed_{t}() {{")),
+            "scripts/fuzz.sh does not seed the fuzz target `{t}` from the fixtures"
+        );
+    }
+    // Built on nightly only, in a workspace of its own: never part of the main one.
+    let workspace = std::fs::read_to_string(root().join("Cargo.toml")).unwrap();
+    assert!(workspace.contains("exclude = [\"fuzz\"]"));
+    assert!(manifest.contains("[workspace]"));
 }
