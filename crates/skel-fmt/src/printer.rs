@@ -391,7 +391,12 @@ impl<'a> Printer<'a> {
             Sep::Glue => {}
         }
         let at = self.out.len();
-        self.write_token(text);
+        if text.contains('\n') {
+            // A declaration inside a second description, printed as written, can span lines.
+            self.write(text);
+        } else {
+            self.write_token(text);
+        }
         self.last_src_end = end;
         self.pending_newline = false;
         self.after_comment = false;

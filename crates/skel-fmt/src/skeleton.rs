@@ -531,7 +531,7 @@ fn open(
                 sep,
                 comment_level,
             );
-            spans.node(i, (at, at + name.len()));
+            spans.node(i, (at, p.out.len()));
         }
     }
 }

@@ -559,3 +559,15 @@ fn a_multi_line_comment_after_a_declaration_keeps_the_run() {
          begin body\n  (jaw1 thumb13 ring14 l_knee17)\nend\n"
     );
 }
+
+/// Found by the `fmt` fuzz target (fuzz/, docs/testing.md), minimized: a declaration inside
+/// a second top-level description (E0203, which the formatter does not refuse) is printed as
+/// written, and it spans a CRLF line break in a file whose first line break is LF. Its line
+/// break came out as CRLF: two line-ending styles in one output.
+#[test]
+fn a_declaration_printed_as_written_takes_the_files_line_endings() {
+    let text = "begin b\nend\nbegin b\u{fffd}h:\r\n;end";
+    check(FileKind::Skeleton, "", text, &FormatOptions::default());
+    let once = skel_fmt::format_skeleton(text, &FormatOptions::default()).unwrap();
+    assert_eq!(once, "begin b\nend\nbegin b\n  \u{fffd}\n  h:\n;\nend\n");
+}
