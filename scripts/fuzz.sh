@@ -118,8 +118,9 @@ seed_import() {
 }
 
 # Sessions of an editor's habits on each bundled figure and script: open, hover, complete,
-# navigate, rename, format, edit, close; with the harness's handshake (choice 1) and with the
-# session's own `initialize` (choice 0).
+# navigate, rename, format, edit, close, shut down (without `exit`, so that the harness's final
+# request is still answered); with the harness's handshake (choice 1) and with the session's
+# own `initialize` (choice 0).
 seed_lsp() {
   mkdir -p "$1"
   python3 - "$1" skeletons/*.skel skeletons/*.coords skeletons/*.moves <<'PY'
@@ -152,7 +153,6 @@ for path in files:
         {"id": 11, "method": "workspace/symbol", "params": {"query": "kn"}},
         {"method": "textDocument/didClose", "params": doc},
         {"id": 12, "method": "shutdown"},
-        {"method": "exit"},
     ]
     init = {"id": 1, "method": "initialize", "params": {"processId": None, "rootUri": None,
             "capabilities": {"general": {"positionEncodings": ["utf-8", "utf-16"]}}}}
@@ -175,14 +175,18 @@ failed=()
 declare -A runs
 for t in "${targets[@]}"; do
   printf '\n== fuzzing %s for %ss (load %s)\n' "$t" "$seconds" "$(cut -d' ' -f1-3 /proc/loadavg)"
-  mkdir -p "fuzz/artifacts/$t"
-  log="fuzz/artifacts/$t/last-run.log"
-  # One process (libFuzzer's default: no -jobs/-workers), the programs' output closed
-  # (libFuzzer keeps its own), a hang after 30 s and 2 GB of memory are crashes too.
+  mkdir -p "fuzz/artifacts/$t" fuzz/logs
+  log="fuzz/logs/$t.log"
+  # One process (libFuzzer's default: no -jobs/-workers); standard output closed, and the
+  # language server's log on standard error too (libFuzzer keeps its own, and a panic's
+  # message shows when the input is run again); a hang after 30 s and 2 GB of memory are
+  # crashes too.
+  mask=1
+  [ "$t" = lsp ] && mask=3
   set +e
   cargo +nightly fuzz run "${build[@]}" "$t" "fuzz/corpus/$t" -- \
     -max_total_time="$seconds" -max_len="${max_len[$t]}" -dict="fuzz/dicts/${dict[$t]}.dict" \
-    -timeout=30 -rss_limit_mb=2048 -close_fd_mask=3 -print_final_stats=1 \
+    -timeout=30 -rss_limit_mb=2048 -close_fd_mask=$mask -print_final_stats=1 \
     -artifact_prefix="$root/fuzz/artifacts/$t/" 2>&1 | tee "$log" |
     grep -E '^(#[0-9]+[[:space:]]+(INITED|DONE)|==[0-9]+==|SUMMARY|stat::|thread .* panicked|Failing input)'
   status=${PIPESTATUS[0]}
@@ -200,6 +204,6 @@ for t in "${targets[@]}"; do
 done
 printf '%-8s %s\n' all "$total"
 if ((${#failed[@]})); then
-  printf 'FAILED: %s (inputs and logs in fuzz/artifacts/TARGET)\n' "${failed[@]}" >&2
+  printf 'FAILED: %s (inputs in fuzz/artifacts/TARGET, logs in fuzz/logs)\n' "${failed[@]}" >&2
   exit 1
 fi
