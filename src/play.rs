@@ -74,7 +74,7 @@ pub fn run(command: &PlayCommand, out: &mut dyn Write, err: &mut dyn Write) -> i
         Err(message) => {
             let _ = writeln!(
                 err,
-                "error: `{}` is not a skel-frames file: {message}",
+                "error: `{}` is not a valid frames file: {message}",
                 command.input.display()
             );
             if command.input.extension().is_some_and(|e| e == "csv") {

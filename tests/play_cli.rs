@@ -136,7 +136,7 @@ fn exit_codes_for_bad_inputs() {
         .assert()
         .code(1);
     assert!(
-        stderr_of(bad.get_output()).contains("is not a skel-frames file"),
+        stderr_of(bad.get_output()).contains("is not a valid frames file"),
         "{}",
         stderr_of(bad.get_output())
     );

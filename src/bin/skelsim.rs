@@ -368,12 +368,18 @@ fn parse_point(text: &str) -> Result<[f64; 3], String> {
     }
 }
 
-/// A frame rate: a positive number of frames per second, at most 1000.
+/// A frame rate: a positive number of frames per second, at most 1000 (the range a frames
+/// file's `fps` is held to, `skel_frames::check_fps`).
 fn parse_fps(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 && v <= 1000.0 => Ok(v),
-        _ => Err("expected frames per second, a number above 0 and at most 1000".to_string()),
-    }
+    let expected = || {
+        format!(
+            "expected frames per second, a number above 0 and at most {}",
+            skel_frames::MAX_FPS
+        )
+    };
+    let v = text.trim().parse::<f64>().map_err(|_| expected())?;
+    skel_frames::check_fps(v).map_err(|_| expected())?;
+    Ok(v)
 }
 
 /// A perspective camera's field of view: 1 to 170 degrees.

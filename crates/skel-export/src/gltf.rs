@@ -160,19 +160,43 @@ impl Buffers {
     }
 }
 
-fn f32s(values: impl IntoIterator<Item = f64>) -> Vec<u8> {
-    values
-        .into_iter()
-        .flat_map(|v| (v as f32).to_le_bytes())
-        .collect()
+/// A value as glTF stores it, a 32-bit float; a value beyond that range (which would be
+/// written as infinity, or `null` in the JSON) is refused, naming what it belongs to.
+fn f32_of(v: f64, what: &dyn Fn() -> String) -> Result<f32, ExportError> {
+    let single = v as f32;
+    if single.is_finite() {
+        Ok(single)
+    } else {
+        Err(ExportError::TooBig(format!(
+            "{} holds {v:e}, beyond glTF's 32-bit floats (at most about ±3.4e38)",
+            what()
+        )))
+    }
 }
 
-fn vec3(v: DVec3) -> [f32; 3] {
-    [v.x as f32, v.y as f32, v.z as f32]
+fn f32s(
+    values: impl IntoIterator<Item = f64>,
+    what: &dyn Fn() -> String,
+) -> Result<Vec<u8>, ExportError> {
+    let mut bytes = Vec::new();
+    for v in values {
+        bytes.extend(f32_of(v, what)?.to_le_bytes());
+    }
+    Ok(bytes)
 }
 
-fn quat(q: DQuat) -> [f32; 4] {
-    [q.x as f32, q.y as f32, q.z as f32, q.w as f32]
+fn vec3(v: DVec3, what: &dyn Fn() -> String) -> Result<[f32; 3], ExportError> {
+    Ok([f32_of(v.x, what)?, f32_of(v.y, what)?, f32_of(v.z, what)?])
+}
+
+fn quat(q: DQuat, what: &dyn Fn() -> String) -> Result<[f32; 4], ExportError> {
+    let [x, y, z, w] = q.to_array();
+    Ok([
+        f32_of(x, what)?,
+        f32_of(y, what)?,
+        f32_of(z, what)?,
+        f32_of(w, what)?,
+    ])
 }
 
 /// The componentwise minimum and maximum of f32 vectors, as JSON arrays (what the spec
@@ -309,12 +333,13 @@ fn build(motion: &Motion) -> Result<Built, ExportError> {
     // Nodes: one per joint, in pre-order, then the mesh's.
     for j in 0..n as JointId {
         let (t, r) = rest_trs(motion, j);
+        let what = || format!("the initial pose of `{}`", figure.name(j));
         let children: Vec<json::Index<json::Node>> =
             figure.children(j).map(json::Index::new).collect();
         buffers.root.push(json::Node {
             name: Some(figure.name(j).to_string()),
-            translation: Some(vec3(t)),
-            rotation: Some(json::scene::UnitQuaternion(quat(r))),
+            translation: Some(vec3(t, &what)?),
+            rotation: Some(json::scene::UnitQuaternion(quat(r, &what)?)),
             children: (!children.is_empty()).then_some(children),
             ..Default::default()
         });
@@ -331,7 +356,7 @@ fn build(motion: &Motion) -> Result<Built, ExportError> {
             glam::DMat4::from(bind.inverse()).to_cols_array()
         })
         .collect();
-    let view = buffers.view(&f32s(ibm), None);
+    let view = buffers.view(&f32s(ibm, &|| "the inverse bind matrices".into())?, None);
     let ibm = buffers.accessor(view, 0, n, C::F32, T::Mat4, None, None);
     let skin = buffers.root.push(json::Skin {
         extensions: None,
@@ -346,7 +371,11 @@ fn build(motion: &Motion) -> Result<Built, ExportError> {
     let bones = bones(motion);
     if !bones.positions.is_empty() {
         let count = bones.positions.len();
-        let positions: Vec<[f32; 3]> = bones.positions.iter().map(|&p| vec3(p)).collect();
+        let positions = bones
+            .positions
+            .iter()
+            .map(|&p| vec3(p, &|| "the bone mesh".into()))
+            .collect::<Result<Vec<[f32; 3]>, _>>()?;
         let (min, max) = bounds(positions.iter().copied());
         let bytes: Vec<u8> = positions
             .iter()
@@ -364,7 +393,7 @@ fn build(motion: &Motion) -> Result<Built, ExportError> {
         let view = buffers.view(&bytes, Some(json::buffer::Target::ArrayBuffer));
         let joints = buffers.accessor(view, 0, count, C::U16, T::Vec4, None, None);
         let view = buffers.view(
-            &f32s((0..count).flat_map(|_| [1.0, 0.0, 0.0, 0.0])),
+            &f32s((0..count).flat_map(|_| [1.0, 0.0, 0.0, 0.0]), &String::new)?,
             Some(json::buffer::Target::ArrayBuffer),
         );
         let weights = buffers.accessor(view, 0, count, C::F32, T::Vec4, None, None);
@@ -422,7 +451,7 @@ fn build(motion: &Motion) -> Result<Built, ExportError> {
         let frames = motion.len();
         let times: Vec<f64> = (0..frames).map(|f| f as f64 / motion.fps()).collect();
         let (min, max) = bounds(times.iter().map(|&t| [t as f32]));
-        let view = buffers.view(&f32s(times), None);
+        let view = buffers.view(&f32s(times, &|| "the animation's times".into())?, None);
         let input = buffers.accessor(view, 0, frames, C::F32, T::Scalar, Some(min), Some(max));
         // Every joint's rotations, then every joint's translations, in one view.
         let mut data: Vec<f64> = Vec::with_capacity(n * frames * 7);
@@ -446,7 +475,12 @@ fn build(motion: &Motion) -> Result<Built, ExportError> {
                 data.extend([t.x, t.y, t.z]);
             }
         }
-        let view = buffers.view(&f32s(data), None);
+        let view = buffers.view(
+            &f32s(data, &|| {
+                "the animation's rotations and translations".into()
+            })?,
+            None,
+        );
         let mut samplers = Vec::with_capacity(2 * n);
         let mut channels = Vec::with_capacity(2 * n);
         for j in 0..n {

@@ -158,6 +158,7 @@ pub fn read_frames(text: &str) -> Result<Frames, String> {
             ));
         }
     }
+    check_fps(frames.fps).map_err(|e| format!("`fps`: {e}"))?;
     for (i, f) in frames.frames.iter().enumerate() {
         if f.positions.len() != n || f.orientations.len() != n || f.angles.len() != n {
             return Err(format!("frame {i} does not have all {n} joints"));
@@ -172,8 +173,78 @@ pub fn read_frames(text: &str) -> Result<Frames, String> {
                 ));
             }
         }
+        check_values(&frames.joints, i, f)?;
     }
     Ok(frames)
+}
+
+/// The highest frame rate the tools accept, frames per second (the command line's `--fps`
+/// and a frames file's `fps` alike).
+pub const MAX_FPS: f64 = 1000.0;
+
+/// The largest magnitude of a position coordinate in a frames file: the largest 32-bit
+/// float, so that every frames file can be drawn and exported (glTF stores 32-bit floats).
+pub const MAX_COORDINATE: f64 = f32::MAX as f64;
+
+/// Checks a frame rate: a finite number above 0 and at most [`MAX_FPS`].
+pub fn check_fps(fps: f64) -> Result<(), String> {
+    if fps.is_finite() && fps > 0.0 && fps <= MAX_FPS {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} is not a frame rate: frames per second are above 0 and at most {MAX_FPS}",
+            shown(fps)
+        ))
+    }
+}
+
+/// Checks that every number of a frame is finite, and every position within
+/// [`MAX_COORDINATE`]; the error names the frame, the joint and the value.
+fn check_values(joints: &[JointInfo], frame: usize, data: &FrameData) -> Result<(), String> {
+    let at =
+        |j: usize, what: &str| format!("frame {frame}, joint {j} (`{}`): {what}", joints[j].name);
+    for (j, p) in data.positions.iter().enumerate() {
+        for (v, axis) in p.iter().zip(["x", "y", "z"]) {
+            if !v.is_finite() || v.abs() > MAX_COORDINATE {
+                return Err(at(
+                    j,
+                    &format!(
+                        "position {axis} is {}, beyond the largest 32-bit float, \
+                         about ±3.4e38 (positions are finite and fit in 32-bit floats)",
+                        shown(*v)
+                    ),
+                ));
+            }
+        }
+    }
+    for (j, q) in data.orientations.iter().enumerate() {
+        if let Some(v) = q.iter().find(|v| !v.is_finite() || v.abs() > 1.0 + 1e-6) {
+            return Err(at(
+                j,
+                &format!(
+                    "orientation component {} is not part of a unit quaternion",
+                    shown(*v)
+                ),
+            ));
+        }
+    }
+    for (j, a) in data.angles.iter().enumerate() {
+        if let Some(v) = a.iter().find(|v| !v.is_finite()) {
+            return Err(at(
+                j,
+                &format!("angle {} is not a finite number of degrees", shown(*v)),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A number as the frames file writes it (`1e308`, not 309 digits).
+fn shown(v: f64) -> String {
+    serde_json::to_string(&v)
+        .ok()
+        .filter(|s| s != "null")
+        .map_or_else(|| v.to_string(), |s| s.replace("e+", "e"))
 }
 
 fn number(out: &mut impl Write, v: f64) -> std::io::Result<()> {
@@ -312,5 +383,54 @@ impl<W: Write> FrameSink for CsvFrames<W> {
         }
         self.frame += 1;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn file(fps: &str, position: &str) -> String {
+        format!(
+            r#"{{"format":"skel-frames","version":1,"fps":{fps},
+            "joints":[{{"name":"body","parent":null,"axes":[]}},{{"name":"knee","parent":0,"axes":["x"]}}],
+            "frames":[{{"positions":[[0,0,0],[0,{position},0]],
+              "orientations":[[0,0,0,1],[0,0,0,1]],"angles":[[],[10]]}}]}}"#
+        )
+    }
+
+    #[test]
+    fn a_sound_file_is_read() {
+        let frames = read_frames(&file("30", "1.5")).unwrap();
+        assert_eq!((frames.fps, frames.frames[0].positions[1][1]), (30.0, 1.5));
+        assert!(read_frames(&file("1000", "3.4e38")).is_ok());
+    }
+
+    #[test]
+    fn frame_rates_outside_the_range_are_refused_by_value() {
+        for (fps, shown) in [
+            ("0", "0.0"),
+            ("-30", "-30.0"),
+            ("1e308", "1e308"),
+            ("1000.5", "1000.5"),
+        ] {
+            let e = read_frames(&file(fps, "1")).unwrap_err();
+            assert!(
+                e.starts_with(&format!("`fps`: {shown} is not a frame rate")),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_position_beyond_32_bit_floats_is_refused_with_its_frame_and_joint() {
+        let e = read_frames(&file("30", "1e308")).unwrap_err();
+        assert!(
+            e.starts_with("frame 0, joint 1 (`knee`): position y is 1e308"),
+            "{e}"
+        );
+        // JSON has no infinity: a number too large for f64 is serde_json's error, with a line.
+        let e = read_frames(&file("30", "1e309")).unwrap_err();
+        assert!(e.contains("line 3"), "{e}");
     }
 }
