@@ -59,7 +59,8 @@ pub fn check_texts(
 pub fn run(options: &CheckOptions, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     let mut map = SourceMap::new();
     let mut reports = Vec::new();
-    let mut io_failed = false;
+    // Files that cannot be read (E0901): diagnostics like the others, in every format.
+    let mut file_errors: Vec<Diagnostic> = Vec::new();
     if options.paths.is_empty() {
         if options.coords.is_some() {
             let _ = writeln!(err, "error: --coords needs the skeleton it belongs to");
@@ -81,7 +82,15 @@ pub fn run(options: &CheckOptions, out: &mut dyn Write, err: &mut dyn Write) -> 
         }
     } else {
         let Jobs { jobs, problems } = collect_jobs(&options.paths, options.coords.as_deref());
-        io_failed |= report_problems(&problems, err);
+        for problem in &problems {
+            match problem {
+                Problem::Missing(path) | Problem::Unreadable { path, .. } => file_errors
+                    .push(map.file_error(path.display().to_string(), problem.to_string())),
+                Problem::Loop { .. } => {
+                    let _ = writeln!(err, "warning: {problem}");
+                }
+            }
+        }
         if options.coords.is_some() && jobs.len() > 1 {
             let _ = writeln!(
                 err,
@@ -94,12 +103,9 @@ pub fn run(options: &CheckOptions, out: &mut dyn Write, err: &mut dyn Write) -> 
             let skel_bytes = match read(&skeleton) {
                 Ok(b) => b,
                 Err(e) => {
-                    let _ = writeln!(
-                        err,
-                        "error[E0901]: cannot read `{}`: {e}",
-                        skeleton.display()
-                    );
-                    io_failed = true;
+                    let name = skeleton.display().to_string();
+                    let message = format!("cannot read `{name}`: {e}");
+                    file_errors.push(map.file_error(name, message));
                     continue;
                 }
             };
@@ -107,8 +113,9 @@ pub fn run(options: &CheckOptions, out: &mut dyn Write, err: &mut dyn Write) -> 
                 Some(c) => match read(c) {
                     Ok(b) => Some((c.display().to_string(), b)),
                     Err(e) => {
-                        let _ = writeln!(err, "error[E0901]: cannot read `{}`: {e}", c.display());
-                        io_failed = true;
+                        let name = c.display().to_string();
+                        let message = format!("cannot read `{name}`: {e}");
+                        file_errors.push(map.file_error(name, message));
                         None
                     }
                 },
@@ -140,10 +147,13 @@ pub fn run(options: &CheckOptions, out: &mut dyn Write, err: &mut dyn Write) -> 
         }
     }
 
-    let mut all: Vec<Diagnostic> = reports
-        .iter()
-        .flat_map(|r| r.checked.diagnostics.iter().cloned())
-        .collect();
+    let io_failed = !file_errors.is_empty();
+    let mut all: Vec<Diagnostic> = file_errors;
+    all.extend(
+        reports
+            .iter()
+            .flat_map(|r| r.checked.diagnostics.iter().cloned()),
+    );
     if options.deny_warnings {
         for d in &mut all {
             d.severity = Severity::Error;

@@ -51,9 +51,12 @@ fn load(
     map: &mut SourceMap,
     path: &Path,
     diagnostics: &mut Vec<Diagnostic>,
-) -> Result<skel_diagnostics::FileId, String> {
-    let bytes =
-        read(path).map_err(|e| format!("error[E0901]: cannot read `{}`: {e}", path.display()))?;
+) -> Result<skel_diagnostics::FileId, Diagnostic> {
+    let bytes = read(path).map_err(|e| {
+        let name = path.display().to_string();
+        let message = format!("cannot read `{name}`: {e}");
+        map.file_error(name, message)
+    })?;
     let file = map.next_id();
     let (text, decoded) = skel_syntax::decode(&bytes, file);
     diagnostics.extend(decoded);
@@ -125,10 +128,15 @@ pub fn run(command: &ImportCommand, err: &mut dyn Write) -> i32 {
     }
     let mut map = SourceMap::new();
     let mut diagnostics = Vec::new();
+    let report = |map: &SourceMap, diagnostics: &[Diagnostic], err: &mut dyn Write| {
+        let _ =
+            err.write_all(skel_report::render(diagnostics, map, command.message_format).as_bytes());
+    };
     let input = match load(&mut map, &command.input, &mut diagnostics) {
         Ok(f) => f,
-        Err(message) => {
-            let _ = writeln!(err, "{message}");
+        Err(unreadable) => {
+            diagnostics.push(unreadable);
+            report(&map, &diagnostics, err);
             return exit::USAGE_OR_IO;
         }
     };
@@ -136,8 +144,9 @@ pub fn run(command: &ImportCommand, err: &mut dyn Write) -> i32 {
         None => None,
         Some(path) => match load(&mut map, path, &mut diagnostics) {
             Ok(f) => Some(f),
-            Err(message) => {
-                let _ = writeln!(err, "{message}");
+            Err(unreadable) => {
+                diagnostics.push(unreadable);
+                report(&map, &diagnostics, err);
                 return exit::USAGE_OR_IO;
             }
         },
@@ -186,25 +195,27 @@ pub fn run(command: &ImportCommand, err: &mut dyn Write) -> i32 {
     );
     diagnostics.extend(imported.diagnostics.iter().cloned());
     skel_diagnostics::sort_diagnostics(&mut diagnostics);
-    let _ =
-        err.write_all(skel_report::render(&diagnostics, &map, command.message_format).as_bytes());
     if diagnostics.iter().any(Diagnostic::is_error) {
-        let _ = writeln!(
-            err,
-            "error: `{}` has errors: nothing was written",
-            command.input.display()
-        );
+        report(&map, &diagnostics, err);
+        // Under `--message-format json` the document is the only thing written.
+        if !matches!(command.message_format, Format::Json) {
+            let _ = writeln!(
+                err,
+                "error: `{}` has errors: nothing was written",
+                command.input.display()
+            );
+        }
         return exit::PROBLEMS;
     }
     let frames = imported.frames.as_ref().map(|_| frames_path.as_path());
     if let Err(e) = write_outputs(&imported, &skel_path, &coords_path, frames) {
-        let _ = writeln!(
-            err,
-            "error[E0901]: cannot write into `{}`: {e}",
-            dir.display()
-        );
+        let name = dir.display().to_string();
+        let message = format!("cannot write into `{name}`: {e}");
+        diagnostics.push(map.file_error(name, message));
+        report(&map, &diagnostics, err);
         return exit::USAGE_OR_IO;
     }
+    report(&map, &diagnostics, err);
     if matches!(command.message_format, Format::Human { .. }) {
         let joints = imported.figure.len();
         let _ = match &imported.frames {

@@ -171,17 +171,22 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
         }
     }
     let mut map = SourceMap::new();
+    // Under `--message-format json` the document is the only thing written.
+    let plain_text = !matches!(command.message_format, Format::Json);
     let loaded = match load_figure(&mut map, &command.figure, command.coords.as_deref()) {
         Ok(l) => l,
         Err(message) => {
-            let _ = writeln!(err, "error: {message}");
+            let mut file_error = [map.file_error(command.figure.display().to_string(), message)];
+            report(command, &map, &mut file_error, err);
             return exit::USAGE_OR_IO;
         }
     };
     let mut diagnostics = loaded.checked.diagnostics.clone();
     if loaded.checked.has_errors() {
         report(command, &map, &mut diagnostics, err);
-        let _ = writeln!(err, "error: `{}` has errors: nothing was run", loaded.name);
+        if plain_text {
+            let _ = writeln!(err, "error: `{}` has errors: nothing was run", loaded.name);
+        }
         return exit::PROBLEMS;
     }
     let script_bytes = match command
@@ -192,11 +197,9 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
     {
         Ok(b) => b,
         Err(e) => {
-            let _ = writeln!(
-                err,
-                "error[E0901]: cannot read `{}`: {e}",
-                command.script.display()
-            );
+            let name = command.script.display().to_string();
+            diagnostics.push(map.file_error(&name, format!("cannot read `{name}`: {e}")));
+            report(command, &map, &mut diagnostics, err);
             return exit::USAGE_OR_IO;
         }
     };
@@ -218,7 +221,9 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
     diagnostics.extend(script_diagnostics);
     if diagnostics.iter().any(Diagnostic::is_error) {
         report(command, &map, &mut diagnostics, err);
-        let _ = writeln!(err, "error: the script has errors: nothing was run");
+        if plain_text {
+            let _ = writeln!(err, "error: the script has errors: nothing was run");
+        }
         return exit::PROBLEMS;
     }
     let mut sim = match Processor::new(figure.clone()) {
@@ -252,11 +257,9 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
         Ok(d) => d,
         Err(e) => {
             let target = command.output.as_deref().unwrap_or(Path::new("-"));
-            let _ = writeln!(
-                err,
-                "error[E0901]: cannot write `{}`: {e}",
-                target.display()
-            );
+            let name = target.display().to_string();
+            diagnostics.push(map.file_error(&name, format!("cannot write `{name}`: {e}")));
+            report(command, &map, &mut diagnostics, err);
             return exit::USAGE_OR_IO;
         }
     };
@@ -264,6 +267,7 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
     let failed = report(command, &map, &mut diagnostics, err);
     let human = matches!(command.message_format, Format::Human { .. });
     match &command.output {
+        _ if matches!(command.message_format, Format::Json) => {}
         Some(path) if failed && path.as_os_str() != "-" => {
             let _ = writeln!(
                 err,

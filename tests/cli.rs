@@ -212,8 +212,14 @@ fn a_missing_path_is_an_io_error() {
     let missing = dir.path().join("nowhere.skel");
     let r = check_path(&missing, &[]);
     assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
-    assert!(r.stderr.contains("E0901"), "{}", r.stderr);
-    assert!(r.stderr.contains("does not exist"), "{}", r.stderr);
+    // A file that cannot be read is a diagnostic like the others, counted in the summary.
+    assert!(r.stdout.contains("error[E0901]: `"), "{}", r.stdout);
+    assert!(r.stdout.contains("does not exist"), "{}", r.stdout);
+    assert!(
+        r.stdout.contains("checked 0 skeletons: 1 error,"),
+        "{}",
+        r.stdout
+    );
 }
 
 #[test]
@@ -520,7 +526,7 @@ fn a_coords_path_alone_finds_its_skeleton() {
     let lone = write(dir.path(), "lone.coords", LEG_COORDS);
     let r = check_path(&lone, &[]);
     assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
-    assert!(r.stderr.contains("lone.skel"), "{}", r.stderr);
+    assert!(r.stdout.contains("lone.skel"), "{}", r.stdout);
 }
 
 #[test]

@@ -97,6 +97,22 @@ impl SourceMap {
         FileId(self.files.len() as u32 - 1)
     }
 
+    /// A file the command cannot read or write, E0901, as a diagnostic like any other: the
+    /// file is registered with no text, so every format shows it (human and short as
+    /// `error[E0901]: message`, JSON inside the one document, at line 1, column 1).
+    pub fn file_error(
+        &mut self,
+        name: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Diagnostic {
+        let file = self.add(name, String::new());
+        Diagnostic::new(
+            skel_diagnostics::Code::UnreadableFile,
+            message,
+            skel_diagnostics::Label::new(Span::new(file, 0..0), "this file"),
+        )
+    }
+
     /// The id the next [`add`](SourceMap::add) will return, for spans made before adding.
     pub fn next_id(&self) -> FileId {
         FileId(self.files.len() as u32)
