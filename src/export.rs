@@ -105,7 +105,7 @@ pub fn run(command: &ExportCommand, err: &mut dyn Write) -> i32 {
             );
             return exit::USAGE_OR_IO;
         }
-        Some(path) => match crate::render::load_frames(path) {
+        Some(path) => match crate::render::load_frames(path, None) {
             Ok(f) => Some(f),
             Err((code, message)) => {
                 let _ = writeln!(err, "error: {message}");

@@ -36,6 +36,8 @@ pub enum Views {
 pub struct RenderCommand {
     /// A frames file, or a figure (a .skel file or a bundled name) for its initial pose.
     pub input: PathBuf,
+    /// With a figure: its coordinate file, if not the `.coords` beside it.
+    pub coords: Option<PathBuf>,
     pub output: PathBuf,
     pub mode: Mode,
     pub views: Views,
@@ -49,13 +51,29 @@ pub struct RenderCommand {
     pub progress: bool,
 }
 
-/// Reads the input: a frames file, or a figure's initial pose as one frame.
-pub fn load_frames(input: &Path) -> Result<Frames, (i32, String)> {
-    let is_json = input.extension().is_some_and(|e| e == "json");
-    if is_json || (input.as_os_str() == "-") {
+/// Whether an input names a frames file (`.json`, or `-` for standard input) rather than a
+/// figure.
+fn is_frames_file(input: &Path) -> bool {
+    input.extension().is_some_and(|e| e == "json") || input.as_os_str() == "-"
+}
+
+/// Reads the input: a frames file, or a figure's initial pose as one frame (with its
+/// coordinates from `coords`, if given, else beside it).
+pub fn load_frames(input: &Path, coords: Option<&Path>) -> Result<Frames, (i32, String)> {
+    if is_frames_file(input) {
+        if coords.is_some() {
+            return Err((
+                exit::USAGE_OR_IO,
+                format!(
+                    "--coords is for a figure, but `{}` is a frames file: its frames hold the \
+                     positions",
+                    input.display()
+                ),
+            ));
+        }
         return read_frames_file(input);
     }
-    figure_frames(input)
+    figure_frames(input, coords)
 }
 
 /// Reads a frames file (`-`: standard input); `Err` is an exit code and a message that
@@ -89,8 +107,8 @@ pub fn read_frames_file(input: &Path) -> Result<Frames, (i32, String)> {
 }
 
 /// A figure's initial pose as one frame.
-fn figure_frames(input: &Path) -> Result<Frames, (i32, String)> {
-    let (_, figure) = crate::sim::load_valid_figure(input, None)?;
+fn figure_frames(input: &Path, coords: Option<&Path>) -> Result<Frames, (i32, String)> {
+    let (_, figure) = crate::sim::load_valid_figure(input, coords)?;
     let sim = skel_sim::Processor::new(figure.clone())
         .map_err(|e| (exit::PROBLEMS, format!("the figure cannot be drawn: {e:?}")))?;
     let mut frames = Frames::new(&figure, 30.0);
@@ -168,14 +186,14 @@ fn sheet_fits(
 pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
     let mut inputs = vec![("the input", command.input.clone())];
     if command.input.extension().is_some_and(|e| e != "json") {
-        inputs = crate::files::figure_files(&command.input, None);
+        inputs = crate::files::figure_files(&command.input, command.coords.as_deref());
     }
     if command.mode != Mode::Each
         && !outputs_are_safe(&roles(&inputs), &[Role::new("-o", &command.output)], err)
     {
         return exit::USAGE_OR_IO;
     }
-    let frames = match load_frames(&command.input) {
+    let frames = match load_frames(&command.input, command.coords.as_deref()) {
         Ok(f) => f,
         Err((code, message)) => {
             let _ = writeln!(err, "error: {message}");

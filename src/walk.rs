@@ -50,8 +50,9 @@ pub fn script(command: &WalkCommand, program: &str) -> String {
     if let Some((x, z)) = command.to {
         s.push_str(&format!(" to_x {x} to_z {z}"));
     }
+    // `over N` is N frames after the initial pose; `--frames N` counts the initial pose too.
     if let Some(n) = command.frames {
-        s.push_str(&format!(" over {n}"));
+        s.push_str(&format!(" over {}", n.saturating_sub(1).max(1)));
     }
     s.push('\n');
     s
@@ -68,6 +69,22 @@ pub fn run(command: &WalkCommand, err: &mut dyn Write) -> i32 {
     }
     if !outputs_are_safe(&roles(&inputs), &outputs, err) {
         return crate::exit::USAGE_OR_IO;
+    }
+    // Every output is checked before the walk runs: a bad one would otherwise fail after
+    // the frames were written.
+    if let Some(trace) = &command.trace {
+        let kind = trace
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        if !matches!(kind.as_deref(), Some("svg" | "png")) {
+            let _ = writeln!(
+                err,
+                "error: --trace `{}` must be an .svg or a .png picture; nothing was run",
+                trace.display()
+            );
+            return crate::exit::USAGE_OR_IO;
+        }
     }
     let program = command.program.clone().unwrap_or_else(|| {
         let name = command.figure.to_string_lossy();
@@ -99,6 +116,7 @@ pub fn run(command: &WalkCommand, err: &mut dyn Write) -> i32 {
     if let Some(trace) = &command.trace {
         let render = RenderCommand {
             input: command.output.clone(),
+            coords: None,
             output: trace.clone(),
             mode: Mode::Trace { every: 4 },
             views: Views::One(skel_render::View::Side),

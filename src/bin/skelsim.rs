@@ -103,6 +103,9 @@ enum Command {
         /// A frames file (.json) or a figure: a .skel file or a bundled one (human, dragon,
         /// hand), drawn in its initial pose.
         input: PathBuf,
+        /// With a figure: its coordinate file, if not the .coords beside it.
+        #[arg(long, value_name = "FILE")]
+        coords: Option<PathBuf>,
         /// The picture (.svg, .png, .gif, .apng), or a folder with --each.
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
@@ -128,11 +131,11 @@ enum Command {
         /// A contact sheet: every --every'th frame tiled, --columns wide, as a PNG.
         #[arg(long)]
         sheet: bool,
-        /// With --trace and --sheet: every how many frames.
-        #[arg(long, value_name = "N", default_value_t = 1)]
+        /// With --trace and --sheet: every how many frames (1 or more).
+        #[arg(long, value_name = "N", default_value_t = 1, value_parser = parse_count)]
         every: usize,
-        /// With --sheet: how many tiles across.
-        #[arg(long, value_name = "N", default_value_t = 6)]
+        /// With --sheet: how many tiles across (1 or more).
+        #[arg(long, value_name = "N", default_value_t = 6, value_parser = parse_count)]
         columns: usize,
         /// With --each: svg or png.
         #[arg(long, value_name = "FORMAT", default_value = "png", value_parser = ["svg", "png"])]
@@ -202,8 +205,9 @@ enum Command {
         /// How many steps.
         #[arg(long, default_value_t = 8)]
         steps: u32,
-        /// Step length in the figure's units (default 0.76 x the leg length).
-        #[arg(long)]
+        /// Step length in the figure's units, above 0 (default: 0.76 × the leg length, or
+        /// the longest below it that the ankles' ranges allow).
+        #[arg(long, value_parser = parse_positive)]
         stride: Option<f64>,
         /// Steps per minute (default from the stride, Boulic et al. 1990).
         #[arg(long)]
@@ -211,11 +215,18 @@ enum Command {
         /// Frames per second.
         #[arg(long, default_value_t = 30.0, value_parser = parse_fps)]
         fps: f64,
-        /// Fit the walk into this many frames (the paper's sequence has 88).
-        #[arg(long, value_name = "N")]
+        /// Fit the walk into this many frames, the initial pose included (the paper's
+        /// sequence has 88); at least 2.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(2..))]
         frames: Option<u32>,
         /// Turn this many degrees each step, + to the left (a gentle curve; at most 10).
-        #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+        /// Not with --to, which sets the turn itself.
+        #[arg(
+            long,
+            value_name = "DEG",
+            allow_hyphen_values = true,
+            conflicts_with = "to"
+        )]
         turn: Option<f64>,
         /// Walk to this point on the ground along an arc: X to the figure's left and Z ahead
         /// of where it starts (sets the steps, the stride and the turn).
@@ -382,6 +393,22 @@ fn parse_fps(text: &str) -> Result<f64, String> {
     Ok(v)
 }
 
+/// A count of at least 1 (`--every`, `--columns`): 0 would mean nothing.
+fn parse_count(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err("expected a whole number, 1 or more".to_string()),
+    }
+}
+
+/// A length above 0 (`--stride`: 0 would silently mean the default).
+fn parse_positive(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err("expected a number above 0".to_string()),
+    }
+}
+
 /// A perspective camera's field of view: 1 to 170 degrees.
 fn parse_fov(text: &str) -> Result<f64, String> {
     match text.trim().parse::<f64>() {
@@ -517,6 +544,7 @@ fn main() {
         }
         Command::Render {
             input,
+            coords,
             output,
             view,
             size,
@@ -542,8 +570,13 @@ fn main() {
                 target: target.map(glam::DVec3::from),
                 fov,
             };
+            if eye.is_some() && eye == target {
+                eprintln!("error: --eye and --target are the same point: the camera has no direction to look in\nhelp: put the eye away from what it looks at, e.g. --eye 2,1.5,4");
+                std::process::exit(skel::exit::USAGE_OR_IO);
+            }
             let command = RenderCommand {
                 input,
+                coords,
                 output,
                 mode: if trace {
                     Mode::Trace { every }
