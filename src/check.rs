@@ -2,7 +2,7 @@
 
 use crate::exit;
 use crate::files::{collect_jobs, read, Job, Jobs, Problem};
-use skel_diagnostics::{Diagnostic, Severity};
+use skel_diagnostics::{Code, Diagnostic, Severity};
 use skel_model::Checked;
 use skel_report::{Format, SourceMap};
 use std::io::Write;
@@ -82,6 +82,15 @@ pub fn run(options: &CheckOptions, out: &mut dyn Write, err: &mut dyn Write) -> 
         }
     } else {
         let Jobs { jobs, problems } = collect_jobs(&options.paths, options.coords.as_deref());
+        // A folder with nothing to check is most likely the wrong folder: a warning (W0903),
+        // so that `--deny-warnings` makes it fail.
+        if jobs.is_empty() && problems.iter().all(|p| !p.is_error()) {
+            for folder in options.paths.iter().filter(|p| p.is_dir()) {
+                let name = folder.display().to_string();
+                let message = format!("`{name}` holds no skeleton (.skel file) to check");
+                file_errors.push(map.whole_file(name, Code::NothingToCheck, message));
+            }
+        }
         for problem in &problems {
             match problem {
                 Problem::Missing(path) | Problem::Unreadable { path, .. } => file_errors
@@ -147,7 +156,7 @@ pub fn run(options: &CheckOptions, out: &mut dyn Write, err: &mut dyn Write) -> 
         }
     }
 
-    let io_failed = !file_errors.is_empty();
+    let io_failed = file_errors.iter().any(Diagnostic::is_error);
     let mut all: Vec<Diagnostic> = file_errors;
     all.extend(
         reports

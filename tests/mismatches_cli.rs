@@ -153,3 +153,23 @@ fn walk_checks_its_trace_before_it_runs() {
         "the frames were written before the trace was refused"
     );
 }
+
+#[test]
+fn checking_an_empty_folder_warns_and_fails_under_deny_warnings() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = skelsim().arg("check").arg(dir.path()).output().unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert_eq!(run.status.code(), Some(0), "{stdout}");
+    assert!(stdout.contains("warning[W0903]: `"), "{stdout}");
+    assert!(
+        stdout.contains("checked 0 skeletons: 0 errors, 1 warning"),
+        "{stdout}"
+    );
+    let strict = skelsim()
+        .arg("check")
+        .arg(dir.path())
+        .arg("--deny-warnings")
+        .output()
+        .unwrap();
+    assert_eq!(strict.status.code(), Some(1));
+}

@@ -122,6 +122,7 @@ codes! {
     UnknownSection = "W0618", "unknown-section", Warning, "An ASF section or bone field, or an AMC header, that skel does not know: ignored.";
     UnreadableFile = "E0901", "unreadable-file", Error, "A file that cannot be read.";
     FileTooLarge = "E0902", "file-too-large", Error, "A file larger than 4 GiB.";
+    NothingToCheck = "W0903", "nothing-to-check", Warning, "A folder given to `skelsim check` that holds no skeleton (`.skel` file): most likely the wrong folder.";
 }
 
 #[cfg(test)]

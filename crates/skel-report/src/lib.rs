@@ -105,9 +105,20 @@ impl SourceMap {
         name: impl Into<String>,
         message: impl Into<String>,
     ) -> Diagnostic {
+        self.whole_file(name, skel_diagnostics::Code::UnreadableFile, message)
+    }
+
+    /// A diagnostic about a file or folder as a whole, with nothing to quote (as
+    /// [`SourceMap::file_error`]).
+    pub fn whole_file(
+        &mut self,
+        name: impl Into<String>,
+        code: skel_diagnostics::Code,
+        message: impl Into<String>,
+    ) -> Diagnostic {
         let file = self.add(name, String::new());
         Diagnostic::new(
-            skel_diagnostics::Code::UnreadableFile,
+            code,
             message,
             skel_diagnostics::Label::new(Span::new(file, 0..0), "this file"),
         )
