@@ -46,21 +46,25 @@ fn kind(path: &Path) -> Option<Kind> {
 }
 
 /// Reads a file and decodes it (invalid UTF-8 is reported, E0001, and replaced), adding it
-/// to `map`.
+/// to `map`; `None` if it cannot be read, with its E0901 added to `diagnostics`.
 fn load(
     map: &mut SourceMap,
     path: &Path,
     diagnostics: &mut Vec<Diagnostic>,
-) -> Result<skel_diagnostics::FileId, Diagnostic> {
-    let bytes = read(path).map_err(|e| {
-        let name = path.display().to_string();
-        let message = format!("cannot read `{name}`: {e}");
-        map.file_error(name, message)
-    })?;
+) -> Option<skel_diagnostics::FileId> {
+    let bytes = match read(path) {
+        Ok(bytes) => bytes,
+        Err(e) => {
+            let name = path.display().to_string();
+            let message = format!("cannot read `{name}`: {e}");
+            diagnostics.push(map.file_error(name, message));
+            return None;
+        }
+    };
     let file = map.next_id();
     let (text, decoded) = skel_syntax::decode(&bytes, file);
     diagnostics.extend(decoded);
-    Ok(map.add(path.display().to_string(), text.into_owned()))
+    Some(map.add(path.display().to_string(), text.into_owned()))
 }
 
 /// Why `name` cannot be the stem of the files written (`NAME.skel`, `NAME.coords`,
@@ -132,20 +136,15 @@ pub fn run(command: &ImportCommand, err: &mut dyn Write) -> i32 {
         let _ =
             err.write_all(skel_report::render(diagnostics, map, command.message_format).as_bytes());
     };
-    let input = match load(&mut map, &command.input, &mut diagnostics) {
-        Ok(f) => f,
-        Err(unreadable) => {
-            diagnostics.push(unreadable);
-            report(&map, &diagnostics, err);
-            return exit::USAGE_OR_IO;
-        }
+    let Some(input) = load(&mut map, &command.input, &mut diagnostics) else {
+        report(&map, &diagnostics, err);
+        return exit::USAGE_OR_IO;
     };
     let motion = match &command.motion {
         None => None,
         Some(path) => match load(&mut map, path, &mut diagnostics) {
-            Ok(f) => Some(f),
-            Err(unreadable) => {
-                diagnostics.push(unreadable);
+            Some(f) => Some(f),
+            None => {
                 report(&map, &diagnostics, err);
                 return exit::USAGE_OR_IO;
             }
