@@ -27,10 +27,12 @@ const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/diag
 
 /// Codes no fixture can produce: they are about reading files, not their contents.
 /// W0412 is the language server's (a script with no figure to check it against): it is
-/// tested in crates/skel-lsp/tests/moves.rs.
+/// tested in crates/skel-lsp/tests/moves.rs. W0903 is about a folder with no skeleton in it:
+/// tested in tests/mismatches_cli.rs.
 const UNTESTABLE: &[Code] = &[
     Code::UnreadableFile,
     Code::FileTooLarge,
+    Code::NothingToCheck,
     Code::NoFigureForScript,
 ];
 
