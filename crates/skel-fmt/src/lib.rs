@@ -220,7 +220,7 @@ fn layout(
     Ok((out, constructs))
 }
 
-/// Verifies that `output` is `input` laid out again, as [`format`] does before it returns
+/// Verifies that `output` is `input` laid out again, as [`format()`] does before it returns
 /// anything: the same tokens in the same order (a number may be respelt, to the same
 /// canonical spelling: [`canonical_number`]) and the same comments in the same order (each
 /// with the same text, but for the style of its line breaks). White space is all that may

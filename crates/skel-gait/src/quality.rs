@@ -111,7 +111,7 @@ pub struct SegmentDrift {
     pub worst: Option<(String, usize)>,
 }
 
-/// Everything [`quality`] measures.
+/// Everything the quality checks measure: slip, skating, penetration, limits, segment drift.
 #[derive(Clone, Debug, Serialize)]
 pub struct Quality {
     pub slip: Slip,
