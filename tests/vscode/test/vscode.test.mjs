@@ -224,13 +224,18 @@ step('rename of a joint edits the .skel and its .coords, and both are saved', as
   await page.keyboard.press('Enter');
   await until('human.skel to be modified by the rename', () => isDirty(page, 'human.skel'));
   await command(page, 'File: Save All Files');
-  const skel = skelfmt(whole(HUMAN), 'human.skel'), coords = skelfmt(whole(HUMAN_COORDS), 'human.coords');
-  assert.notEqual(coords, HUMAN_COORDS);
+  // The rename's edits, and the same laid out by skelfmt: format-on-save runs on a save unless
+  // VS Code 1.139 skips its formatting request, which it sometimes does right after a file is
+  // opened (docs/testing.md). Either is the rename done right; anything else is damage.
+  const renamedSkel = whole(HUMAN), renamedCoords = whole(HUMAN_COORDS);
+  const skel = [renamedSkel, skelfmt(renamedSkel, 'human.skel')];
+  const coords = [renamedCoords, skelfmt(renamedCoords, 'human.coords')];
+  assert.notEqual(renamedCoords, HUMAN_COORDS);
+  const saved = () => skel.includes(onDisk('human.skel')) && coords.includes(onDisk('human.coords'));
   // Both files written (in place, so a read can catch one half-written: wait for the whole).
-  await until('the renamed joint in both files on disk', () =>
-    onDisk('human.skel') === skel && onDisk('human.coords') === coords).catch(() => undefined);
-  assert.equal(onDisk('human.skel'), skel);
-  assert.equal(onDisk('human.coords'), coords);
+  await until('the renamed joint in both files on disk', saved).catch(() => undefined);
+  assert.ok(skel.includes(onDisk('human.skel')), `human.skel on disk:\n${onDisk('human.skel')}`);
+  assert.ok(coords.includes(onDisk('human.coords')), `human.coords on disk:\n${onDisk('human.coords')}`);
 });
 
 step('a missing server gets one notification, which opens the setting', async (page) => {
