@@ -63,7 +63,8 @@ const CASES = [
   ['cmu-11-walk', join(dir, 'cmu', '11.skel'), ['import']],
 ];
 
-const MOCAP = join(ROOT, '..', 'shared', 'data', 'mocap');
+// The CMU samples are in the repository (tests/data/mocap, with their terms).
+const MOCAP = join(ROOT, 'tests', 'data', 'mocap');
 
 for (const [name, figure, frames] of CASES) {
   for (const ext of ['gltf', 'glb']) {
