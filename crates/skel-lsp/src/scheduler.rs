@@ -38,8 +38,7 @@ impl Backend {
         let client = self.client.clone();
         tokio::spawn(async move {
             tokio::time::sleep(DEBOUNCE).await;
-            let current =
-                |state: &Arc<Mutex<State>>| state.lock().map(|s| s.current(&key)).unwrap_or(0);
+            let current = |state: &Arc<Mutex<State>>| current_generation(state, &key);
             if current(&state) != generation {
                 return;
             }
@@ -92,8 +91,7 @@ impl Backend {
         let client = self.client.clone();
         tokio::spawn(async move {
             tokio::time::sleep(DEBOUNCE).await;
-            let current =
-                |state: &Arc<Mutex<State>>| state.lock().map(|s| s.current(&key)).unwrap_or(0);
+            let current = |state: &Arc<Mutex<State>>| current_generation(state, &key);
             if current(&state) != generation {
                 return;
             }
@@ -122,4 +120,10 @@ impl Backend {
             client.publish_diagnostics(uri, diagnostics, version).await;
         });
     }
+}
+
+/// The generation a key's latest change gave it (0 if the state's lock is poisoned), which a
+/// debounced check compares with its own to know whether a newer change superseded it.
+fn current_generation(state: &Mutex<State>, key: &Key) -> u64 {
+    state.lock().map(|s| s.current(key)).unwrap_or(0)
 }
