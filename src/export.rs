@@ -163,15 +163,15 @@ pub fn run(command: &ExportCommand, err: &mut dyn Write) -> i32 {
     }
     if matches!(command.message_format, Format::Human { .. }) {
         let what = if motion.is_animated() {
-            format!("{} frames", motion.len())
+            skel_diagnostics::count(motion.len(), "frame")
         } else {
             "the initial pose".to_string()
         };
         let _ = writeln!(
             err,
-            "wrote {what} of `{}` ({} joints) to {}",
+            "wrote {what} of `{}` ({}) to {}",
             loaded.name,
-            figure.len(),
+            skel_diagnostics::count(figure.len(), "joint"),
             command.output.display()
         );
     }

@@ -216,19 +216,19 @@ pub fn run(command: &ImportCommand, err: &mut dyn Write) -> i32 {
     }
     report(&map, &diagnostics, err);
     if matches!(command.message_format, Format::Human { .. }) {
-        let joints = imported.figure.len();
+        let joints = skel_diagnostics::count(imported.figure.len(), "joint");
         let _ = match &imported.frames {
             Some(f) => writeln!(
                 err,
-                "wrote {}, {} and {} ({joints} joints, {} frames)",
+                "wrote {}, {} and {} ({joints}, {})",
                 skel_path.display(),
                 coords_path.display(),
                 frames_path.display(),
-                f.frames.len()
+                skel_diagnostics::count(f.frames.len(), "frame")
             ),
             None => writeln!(
                 err,
-                "wrote {} and {} ({joints} joints)",
+                "wrote {} and {} ({joints})",
                 skel_path.display(),
                 coords_path.display()
             ),

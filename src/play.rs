@@ -89,9 +89,9 @@ pub fn run(command: &PlayCommand, out: &mut dyn Write, err: &mut dyn Write) -> i
     let title = title_of(&command.input);
     let page = skel_render::player::player_html(&text, &title);
     let summary = format!(
-        "{} frames of {} joints at {} fps",
-        frames.frames.len(),
-        frames.joints.len(),
+        "{} of {} at {} fps",
+        skel_diagnostics::count(frames.frames.len(), "frame"),
+        skel_diagnostics::count(frames.joints.len(), "joint"),
         frames.fps
     );
     drop(frames);

@@ -278,8 +278,8 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
         Some(path) if human && path.as_os_str() != "-" => {
             let _ = writeln!(
                 err,
-                "wrote {} frames of `{}` to {}",
-                program.frames,
+                "wrote {} of `{}` to {}",
+                skel_diagnostics::count(program.frames, "frame"),
                 loaded.name,
                 path.display()
             );
@@ -287,8 +287,9 @@ pub fn run(command: &RunCommand, err: &mut dyn Write) -> i32 {
         None if human && !failed => {
             let _ = writeln!(
                 err,
-                "`{script_name}` checks and runs clean on `{}`: {} frames",
-                loaded.name, program.frames
+                "`{script_name}` checks and runs clean on `{}`: {}",
+                loaded.name,
+                skel_diagnostics::count(program.frames, "frame")
             );
         }
         _ => {}

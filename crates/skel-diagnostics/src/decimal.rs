@@ -29,6 +29,24 @@ pub fn number(v: f64) -> String {
     decimal(v, 6)
 }
 
+/// `n` and a noun that agrees with it, for messages: `count(1, "frame")` is `1 frame`,
+/// `count(3, "frame")` is `3 frames`. The noun is a regular one (plural in `s`); write the
+/// irregular ones out at the call.
+///
+/// ```
+/// use skel_diagnostics::count;
+/// assert_eq!(count(1, "frame"), "1 frame");
+/// assert_eq!(count(0, "error"), "0 errors");
+/// assert_eq!(count(2, "time"), "2 times");
+/// ```
+pub fn count<N: std::fmt::Display + PartialEq + From<u8>>(n: N, noun: &str) -> String {
+    if n == N::from(1) {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

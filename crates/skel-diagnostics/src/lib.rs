@@ -16,7 +16,7 @@ mod codes;
 mod decimal;
 mod sink;
 pub use codes::Code;
-pub use decimal::{decimal, number};
+pub use decimal::{count, decimal, number};
 pub use sink::{Diagnostics, PER_CODE};
 
 /// Identifies a source file among those a front end has loaded. Front ends own the mapping

@@ -62,7 +62,7 @@ pub fn symbols(analysis: &Analysis, side: Side) -> Vec<Symbol> {
         let group = out.len();
         out.push(Symbol {
             name: "declarations".to_string(),
-            detail: format!("{} joints", tree.decls.len()),
+            detail: skel_diagnostics::count(tree.decls.len(), "joint"),
             range: skel(first.span.start as usize, last.span.end as usize),
             selection: skel(first.name.start as usize, first.name.end as usize),
             parent: None,

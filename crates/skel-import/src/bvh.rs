@@ -800,7 +800,10 @@ fn read_motion<'t>(
             Some((n, span)) if n > 0 => diags.push(
                 Diagnostic::new(
                     Code::TruncatedMotion,
-                    format!("`Frames:` declares {n} frames; the file ends before the first"),
+                    format!(
+                        "`Frames:` declares {}; the file ends before the first",
+                        skel_diagnostics::count(n, "frame")
+                    ),
                     Label::new(diags.span(at..at), "end of file"),
                 )
                 .with_secondary(span, "the count")
@@ -831,7 +834,11 @@ fn read_motion<'t>(
             diags.push(
                 Diagnostic::new(
                     Code::TruncatedMotion,
-                    format!("`Frames:` declares {n} frames; the file has {}", m.frames()),
+                    format!(
+                        "`Frames:` declares {}; the file has {}",
+                        skel_diagnostics::count(n, "frame"),
+                        m.frames()
+                    ),
                     Label::new(diags.span(at..at), "end of file"),
                 )
                 .with_secondary(span, "the count")

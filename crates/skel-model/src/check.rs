@@ -390,6 +390,8 @@ impl<'a> Checker<'a, '_> {
                 _ => None,
             };
             let Some(value) = value else {
+                let exponent =
+                    word.kind != WordKind::Number && text.parse::<f64>().is_ok_and(f64::is_finite);
                 let why = match word.kind {
                     WordKind::Number => "too large to be an angle".to_string(),
                     WordKind::Bad(BadKind::Char) => "not a number".to_string(),
@@ -403,7 +405,15 @@ impl<'a> Checker<'a, '_> {
                 self.push(
                     Diagnostic::new(
                         Code::NotANumber,
-                        format!("`{}` is not a number", text.escape_debug()),
+                        format!(
+                            "`{}` {}",
+                            text.escape_debug(),
+                            if exponent {
+                                "is written with an exponent"
+                            } else {
+                                "is not a number"
+                            }
+                        ),
                         Label::new(word.span, why),
                     )
                     .with_help("bounds are signed integers or decimals, in degrees: `x -150 0`"),

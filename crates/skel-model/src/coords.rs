@@ -157,6 +157,7 @@ fn values(
             }
             Err(why) => {
                 ok = false;
+                let what = why.what();
                 let why = match why {
                     NotFinite::NaN => "NaN is not a position".to_string(),
                     NotFinite::Infinite => "an infinite coordinate is not a position".to_string(),
@@ -165,10 +166,7 @@ fn values(
                 diagnostics.push(
                     Diagnostic::new(
                         Code::NonFiniteCoordinate,
-                        format!(
-                            "coordinate `{}` of `{name}` is not a finite number",
-                            t.escape_debug()
-                        ),
+                        format!("coordinate `{}` of `{name}` {what}", t.escape_debug()),
                         Label::new(word.span, why),
                     )
                     .with_help("coordinates are finite decimals such as `0.09` or `-1.5`"),
@@ -218,6 +216,16 @@ enum NotFinite {
 }
 
 impl NotFinite {
+    /// What the word is, for the message: `1e5` is a finite number, only written in a way
+    /// skel does not read.
+    fn what(self) -> &'static str {
+        match self {
+            NotFinite::Exponent => "is written with an exponent",
+            NotFinite::TooLarge | NotFinite::NaN | NotFinite::Infinite => "is not a finite number",
+            NotFinite::NotANumber | NotFinite::Other => "is not a number",
+        }
+    }
+
     fn to_string(self, text: &str) -> String {
         match self {
             NotFinite::TooLarge => "too large: not a finite number".to_string(),

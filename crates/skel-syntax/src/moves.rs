@@ -433,6 +433,12 @@ impl<'a> MovesBuilder<'a> {
             MTok::Bad(BadKind::Char) => format!("`{}`", self.text[l..r].escape_debug()),
             _ => format!("`{}`", &self.text[l..r]),
         };
+        if tok == MTok::Newline && expected.iter().any(|e| e == "Number") {
+            if let Some(diagnostic) = self.not_a_finite_angle(l) {
+                self.diagnostics.push(diagnostic);
+                return;
+            }
+        }
         let what = describe_expected(&expected);
         let span = self.span((l, r));
         let mut diagnostic = Diagnostic::new(
@@ -454,6 +460,31 @@ impl<'a> MovesBuilder<'a> {
         }
         diagnostic = diagnostic.with_help(help_for(tok, &expected));
         self.diagnostics.push(diagnostic);
+    }
+}
+
+impl MovesBuilder<'_> {
+    /// `bend l_knee x nan`: `nan` and `inf` are names to the lexer (a joint may be called so),
+    /// so the request seems to end before its angle. When the line's last word before `at` is
+    /// one of them, say what it is rather than "unexpected end of the line".
+    fn not_a_finite_angle(&self, at: usize) -> Option<Diagnostic> {
+        let before = self.text[..at].trim_end_matches([' ', '\t']);
+        let start = before.rfind([' ', '\t', '\n']).map_or(0, |i| i + 1);
+        let word = &before[start..];
+        let unsigned = word.trim_start_matches(['-', '+']).to_ascii_lowercase();
+        let why = match unsigned.as_str() {
+            "nan" => "NaN is not a number of degrees",
+            "inf" | "infinity" => "infinity is not a number of degrees",
+            _ => return None,
+        };
+        Some(
+            Diagnostic::new(
+                Code::InvalidNumber,
+                format!("`{word}` is not an angle"),
+                Label::new(self.span((start, before.len())), why),
+            )
+            .with_help("angles are decimal degrees, e.g. `-30` or `12.5`"),
+        )
     }
 }
 

@@ -341,8 +341,8 @@ impl MotorRun for Walk {
         let limit = self.limit?;
         Some((
             format!(
-                "the walk asked for more than the figure's ranges allow {} times",
-                self.shortened
+                "the walk asked for more than the figure's ranges allow {}",
+                skel_diagnostics::count(self.shortened, "time")
             ),
             limit,
         ))
