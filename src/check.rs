@@ -2,7 +2,7 @@
 
 use crate::exit;
 use crate::files::{collect_jobs, read, Job, Jobs, Problem};
-use skel_diagnostics::{Code, Diagnostic, Severity};
+use skel_diagnostics::{count, Code, Diagnostic, Severity};
 use skel_model::Checked;
 use skel_report::{Format, SourceMap};
 use std::io::Write;
@@ -54,8 +54,9 @@ pub fn check_texts(
     checked
 }
 
-/// Runs `skelsim check` and returns the exit code. Output goes to `out`, problems with the
-/// command itself to `err`.
+/// Runs `skelsim check` and returns the exit code. The trees `--tree` asks for go to `out`;
+/// every diagnostic (in any `--message-format`) and the summary go to `err`, as in every
+/// other command (docs/diagnostics.md, "Which stream").
 pub fn run(options: &CheckOptions, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     let mut map = SourceMap::new();
     let mut reports = Vec::new();
@@ -149,9 +150,7 @@ pub fn run(options: &CheckOptions, out: &mut dyn Write, err: &mut dyn Write) -> 
                 TreeKind::Joint => skel_model::display::joint_tree(&report.checked.figure),
                 TreeKind::Binary => skel_model::display::binary_tree(&report.checked.figure),
             };
-            if options.format != Format::Json {
-                let _ = writeln!(out, "{}:", report.name);
-            }
+            let _ = writeln!(out, "{}:", report.name);
             let _ = out.write_all(tree.as_bytes());
         }
     }
@@ -170,17 +169,14 @@ pub fn run(options: &CheckOptions, out: &mut dyn Write, err: &mut dyn Write) -> 
     }
     let errors = all.iter().filter(|d| d.severity == Severity::Error).count();
     let warnings = all.len() - errors;
-    let _ = out.write_all(skel_report::render(&all, &map, options.format).as_bytes());
+    let _ = err.write_all(skel_report::render(&all, &map, options.format).as_bytes());
     if let Format::Human { .. } = options.format {
         let _ = writeln!(
-            out,
-            "checked {} skeleton{}: {} error{}, {} warning{}",
-            reports.len(),
-            plural(reports.len()),
-            errors,
-            plural(errors),
-            warnings,
-            plural(warnings)
+            err,
+            "checked {}: {}, {}",
+            count(reports.len(), "skeleton"),
+            count(errors, "error"),
+            count(warnings, "warning")
         );
     }
     if io_failed {
@@ -203,12 +199,4 @@ pub fn report_problems(problems: &[Problem], err: &mut dyn Write) -> bool {
         };
     }
     problems.iter().any(Problem::is_error)
-}
-
-fn plural(n: usize) -> &'static str {
-    if n == 1 {
-        ""
-    } else {
-        "s"
-    }
 }

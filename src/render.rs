@@ -5,7 +5,7 @@ use crate::exit;
 use crate::files::{outputs_are_safe, read, roles, write_atomically, Role};
 use skel_frames::{read_frames, Frames};
 use skel_render::raster;
-use skel_render::scene::{Layout, Renderer};
+use skel_render::scene::{view_problem, Layout, Renderer};
 use skel_render::{Style, View};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -49,6 +49,42 @@ pub struct RenderCommand {
     /// For `Each`: `svg` or `png`.
     pub each_format: String,
     pub progress: bool,
+}
+
+/// Removes the `frame-N.EXT` files in `dir` that this run of `count` frames, numbered with
+/// `digits` digits, did not write: those of an earlier, longer run, or numbered with another
+/// width. Left there, they would play as the end of this sequence. Only files named exactly
+/// as `--each` names its frames are touched. Returns how many were removed.
+fn remove_stale_frames(
+    dir: &Path,
+    ext: &str,
+    count: usize,
+    digits: usize,
+) -> Result<usize, String> {
+    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut removed = 0;
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(index) = name.to_str().and_then(|n| frame_index(n, ext)) else {
+            continue;
+        };
+        let ours = index.len() == digits && index.parse::<usize>().is_ok_and(|i| i < count);
+        if !ours && entry.file_type().is_ok_and(|t| t.is_file()) {
+            let path = entry.path();
+            std::fs::remove_file(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
+/// The digits of a name `frame-DIGITS.EXT`, if it is one.
+fn frame_index<'n>(name: &'n str, ext: &str) -> Option<&'n str> {
+    let digits = name
+        .strip_prefix("frame-")?
+        .strip_suffix(ext)?
+        .strip_suffix('.')?;
+    (!digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit())).then_some(digits)
 }
 
 /// Whether an input names a frames file (`.json`, or `-` for standard input) rather than a
@@ -204,6 +240,14 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
         Views::One(view) => Layout::single(view, command.width, command.height),
         Views::Four => Layout::four(command.width, command.height),
     };
+    let views = layout.cells.iter().map(|cell| cell.0);
+    if let Some(problem) = views.filter_map(|v| view_problem(v, &frames)).next() {
+        let _ = writeln!(
+            err,
+            "error: {problem}\nhelp: put the eye away from what it looks at, e.g. --eye 2,1.5,4, or give --target"
+        );
+        return exit::USAGE_OR_IO;
+    }
     let fps = command.fps.unwrap_or(frames.fps).max(0.01);
     let title = format!("skel: {}", command.input.display());
     let style = &command.style;
@@ -240,8 +284,18 @@ pub fn run(command: &RenderCommand, err: &mut dyn Write) -> i32 {
                 &mut tick,
             );
             written.into_iter().collect::<Result<Vec<()>, String>>()?;
+            let stale = remove_stale_frames(&command.output, ext, count, digits)?;
+            let removed = if stale > 0 {
+                format!(
+                    "; removed {} left from an earlier run",
+                    skel_diagnostics::count(stale, &format!("{ext} frame"))
+                )
+            } else {
+                String::new()
+            };
             return Ok(format!(
-                "wrote {count} {ext} frames to {}",
+                "wrote {} to {}{removed}",
+                skel_diagnostics::count(count, &format!("{ext} frame")),
                 command.output.display()
             ));
         }

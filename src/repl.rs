@@ -61,7 +61,10 @@ struct Session<'a> {
     history: Vec<Entry>,
     strict: bool,
     fps: f64,
+    /// The prompt's replies (frames made, `show`, `frames`…).
     out: &'a mut dyn Write,
+    /// Diagnostics, as in every command (docs/diagnostics.md, "Which stream").
+    err: &'a mut dyn Write,
     format: Format,
     /// The figure's files, which `save` and `write` must not overwrite.
     inputs: Vec<(&'static str, PathBuf)>,
@@ -106,27 +109,41 @@ pub fn run(command: &ReplCommand, out: &mut dyn Write, err: &mut dyn Write) -> i
         strict: command.strict,
         fps: command.fps,
         out,
+        err,
         format,
         inputs,
     };
     use std::io::IsTerminal;
     let code = if std::io::stdin().is_terminal() {
-        session.interactive(&mut map, &loaded.name, err)
+        session.interactive(&mut map, &loaded.name)
     } else {
         let mut input = Vec::new();
         if let Err(e) = std::io::Read::read_to_end(&mut std::io::stdin(), &mut input) {
-            let _ = writeln!(err, "error[E0901]: cannot read standard input: {e}");
+            let _ = writeln!(session.err, "error[E0901]: cannot read standard input: {e}");
             return exit::USAGE_OR_IO;
         }
-        session.script(&mut map, &input, err)
+        session.script(&mut map, &input)
     };
-    if code == exit::OK {
-        if let Some(path) = &command.output {
+    match &command.output {
+        Some(path) if code == exit::OK => {
             if let Err(e) = session.write_frames(path) {
-                let _ = writeln!(err, "error[E0901]: cannot write `{}`: {e}", path.display());
+                let _ = writeln!(
+                    session.err,
+                    "error[E0901]: cannot write `{}`: {e}",
+                    path.display()
+                );
                 return exit::USAGE_OR_IO;
             }
         }
+        // Frames of a session that did not do what it was told would look like its result.
+        Some(path) => {
+            let _ = writeln!(
+                session.err,
+                "error: a request was refused, so `{}` was not written",
+                path.display()
+            );
+        }
+        None => {}
     }
     code
 }
@@ -142,11 +159,11 @@ fn prompt_command(line: &str) -> Option<Vec<&str>> {
 }
 
 impl Session<'_> {
-    fn interactive(&mut self, map: &mut SourceMap, figure_name: &str, err: &mut dyn Write) -> i32 {
+    fn interactive(&mut self, map: &mut SourceMap, figure_name: &str) -> i32 {
         let mut editor = match rustyline::DefaultEditor::new() {
             Ok(e) => e,
             Err(e) => {
-                let _ = writeln!(err, "error: cannot start the line editor: {e}");
+                let _ = writeln!(self.err, "error: cannot start the line editor: {e}");
                 return exit::USAGE_OR_IO;
             }
         };
@@ -206,7 +223,7 @@ impl Session<'_> {
             );
             if !diagnostics.is_empty() {
                 let _ = self
-                    .out
+                    .err
                     .write_all(skel_report::render(&diagnostics, map, self.format).as_bytes());
             }
             if diagnostics.iter().any(Diagnostic::is_error) {
@@ -222,7 +239,7 @@ impl Session<'_> {
     }
 
     /// Standard input from a file: check everything, then run it in order.
-    fn script(&mut self, map: &mut SourceMap, input: &[u8], err: &mut dyn Write) -> i32 {
+    fn script(&mut self, map: &mut SourceMap, input: &[u8]) -> i32 {
         let file = map.next_id();
         let (text, mut diagnostics) = skel_syntax::decode(input, file);
         map.add("<stdin>", text.as_ref());
@@ -258,10 +275,12 @@ impl Session<'_> {
         }
         skel_diagnostics::sort_diagnostics(&mut diagnostics);
         if !diagnostics.is_empty() {
-            let _ = err.write_all(skel_report::render(&diagnostics, map, self.format).as_bytes());
+            let _ = self
+                .err
+                .write_all(skel_report::render(&diagnostics, map, self.format).as_bytes());
         }
         if diagnostics.iter().any(Diagnostic::is_error) {
-            let _ = writeln!(err, "error: the input has errors: nothing was run");
+            let _ = writeln!(self.err, "error: the input has errors: nothing was run");
             return exit::PROBLEMS;
         }
         let tree = skel_syntax::parse_moves(&script, file).tree;
@@ -296,7 +315,9 @@ impl Session<'_> {
         }
     }
 
-    /// Runs one checked statement; `true` if it had errors.
+    /// Runs one checked statement; `true` if it had errors. A statement with errors (a limit
+    /// under `--strict`) is taken back whole: the pose and frames are as before it, and it is
+    /// not in the history, so `save` writes a script that replays to the session's frames.
     fn statement(&mut self, op: &Op, text: &str, map: &SourceMap) -> bool {
         let before = self.sim.pose().clone();
         let first_frame = self.frames.len();
@@ -318,8 +339,15 @@ impl Session<'_> {
         .expect("frames in memory cannot fail");
         if !diagnostics.is_empty() {
             let _ = self
-                .out
+                .err
                 .write_all(skel_report::render(&diagnostics, map, self.format).as_bytes());
+        }
+        let first_line = text.lines().next().unwrap_or("").trim();
+        if diagnostics.iter().any(Diagnostic::is_error) {
+            self.sim.restore(&before);
+            self.frames.truncate(first_frame);
+            let _ = writeln!(self.out, "refused, nothing done: {first_line}");
+            return true;
         }
         let made = self.frames.len() - first_frame;
         let _ = writeln!(
@@ -331,14 +359,14 @@ impl Session<'_> {
                 "frame ".to_string()
             },
             self.frames.len() - 1,
-            text.lines().next().unwrap_or("").trim()
+            first_line
         );
         self.history.push(Entry {
             text: text.to_string(),
             before,
             first_frame,
         });
-        diagnostics.iter().any(Diagnostic::is_error)
+        false
     }
 
     /// What is wrong with a prompt command, if anything (for checking ahead).
@@ -452,8 +480,8 @@ impl Session<'_> {
                 let _ = match result {
                     Ok(()) => writeln!(
                         self.out,
-                        "saved {} statements to {}",
-                        self.history.len(),
+                        "saved {} to {}",
+                        skel_diagnostics::count(self.history.len(), "statement"),
                         words[1]
                     ),
                     Err(e) => writeln!(self.out, "error: cannot write `{}`: {e}", words[1]),
@@ -466,8 +494,8 @@ impl Session<'_> {
                 let _ = match written {
                     Ok(()) => writeln!(
                         self.out,
-                        "wrote {} frames to {}",
-                        self.frames.len(),
+                        "wrote {} to {}",
+                        skel_diagnostics::count(self.frames.len(), "frame"),
                         words[1]
                     ),
                     Err(e) => writeln!(self.out, "error: cannot write `{}`: {e}", words[1]),

@@ -136,8 +136,8 @@ fn parse_short(line: &str) -> ShortLine {
     }
 }
 
-fn short_lines(stdout: &str) -> Vec<ShortLine> {
-    stdout.lines().map(parse_short).collect()
+fn short_lines(text: &str) -> Vec<ShortLine> {
+    text.lines().map(parse_short).collect()
 }
 
 #[test]
@@ -145,10 +145,10 @@ fn no_arguments_checks_the_bundled_figures() {
     let r = check(&[]);
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
     assert_eq!(
-        r.stdout.lines().last(),
+        r.stderr.lines().last(),
         Some("checked 3 skeletons: 0 errors, 0 warnings"),
         "{}",
-        r.stdout
+        r.stderr
     );
 }
 
@@ -157,10 +157,10 @@ fn the_skeletons_folder_is_clean() {
     let r = check(&[SKELETONS]);
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
     assert!(
-        r.stdout
+        r.stderr
             .contains("checked 3 skeletons: 0 errors, 0 warnings"),
         "{}",
-        r.stdout
+        r.stderr
     );
 }
 
@@ -170,16 +170,16 @@ fn a_file_with_errors_fails() {
     let path = write(dir.path(), "broken.skel", WITH_ERRORS);
     let r = check_path(&path, &["--color", "never"]);
     assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
-    assert!(r.stdout.contains("[E0103] Error"), "{}", r.stdout);
-    assert!(r.stdout.contains("[E0204] Error"), "{}", r.stdout);
+    assert!(r.stderr.contains("[E0103] Error"), "{}", r.stderr);
+    assert!(r.stderr.contains("[E0204] Error"), "{}", r.stderr);
     assert!(
-        r.stdout
+        r.stderr
             .ends_with("checked 1 skeleton: 2 errors, 0 warnings\n"),
         "{}",
-        r.stdout
+        r.stderr
     );
     // No colour when asked for none.
-    assert!(!r.stdout.contains('\x1b'), "{}", r.stdout);
+    assert!(!r.stderr.contains('\x1b'), "{}", r.stderr);
 }
 
 #[test]
@@ -188,21 +188,21 @@ fn warnings_fail_only_with_deny_warnings() {
     let path = write(dir.path(), "warned.skel", WARNING_ONLY);
     let r = check_path(&path, &[]);
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
-    assert!(r.stdout.contains("[W0205] Warning"), "{}", r.stdout);
+    assert!(r.stderr.contains("[W0205] Warning"), "{}", r.stderr);
     assert!(
-        r.stdout
+        r.stderr
             .ends_with("checked 1 skeleton: 0 errors, 1 warning\n"),
         "{}",
-        r.stdout
+        r.stderr
     );
 
     let r = check_path(&path, &["--deny-warnings"]);
     assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
     assert!(
-        r.stdout
+        r.stderr
             .ends_with("checked 1 skeleton: 1 error, 0 warnings\n"),
         "{}",
-        r.stdout
+        r.stderr
     );
 }
 
@@ -213,12 +213,12 @@ fn a_missing_path_is_an_io_error() {
     let r = check_path(&missing, &[]);
     assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
     // A file that cannot be read is a diagnostic like the others, counted in the summary.
-    assert!(r.stdout.contains("error[E0901]: `"), "{}", r.stdout);
-    assert!(r.stdout.contains("does not exist"), "{}", r.stdout);
+    assert!(r.stderr.contains("error[E0901]: `"), "{}", r.stderr);
+    assert!(r.stderr.contains("does not exist"), "{}", r.stderr);
     assert!(
-        r.stdout.contains("checked 0 skeletons: 1 error,"),
+        r.stderr.contains("checked 0 skeletons: 1 error,"),
         "{}",
-        r.stdout
+        r.stderr
     );
 }
 
@@ -251,7 +251,7 @@ fn short_format_is_one_parsable_line_per_diagnostic() {
     let path = write(dir.path(), "broken.skel", WITH_ERRORS);
     let r = check_path(&path, &["--message-format", "short"]);
     assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
-    let lines = short_lines(&r.stdout);
+    let lines = short_lines(&r.stderr);
     let name = path.display().to_string();
     assert_eq!(
         lines,
@@ -275,8 +275,8 @@ fn short_format_is_one_parsable_line_per_diagnostic() {
         ]
     );
     // No summary line and no colour in the short format.
-    assert!(!r.stdout.contains("checked"), "{}", r.stdout);
-    assert!(!r.stdout.contains('\x1b'), "{}", r.stdout);
+    assert!(!r.stderr.contains("checked"), "{}", r.stderr);
+    assert!(!r.stderr.contains('\x1b'), "{}", r.stderr);
 }
 
 #[test]
@@ -285,7 +285,7 @@ fn short_format_of_a_warning_and_of_a_clean_file() {
     let path = write(dir.path(), "warned.skel", WARNING_ONLY);
     let r = check_path(&path, &["--message-format", "short"]);
     assert_eq!(r.code, 0);
-    let lines = short_lines(&r.stdout);
+    let lines = short_lines(&r.stderr);
     assert_eq!(lines.len(), 1);
     assert_eq!(
         (
@@ -299,7 +299,7 @@ fn short_format_of_a_warning_and_of_a_clean_file() {
 
     let r = check(&[SKELETONS, "--message-format", "short"]);
     assert_eq!(r.code, 0);
-    assert_eq!(r.stdout, "");
+    assert_eq!(r.stderr, "");
 }
 
 #[test]
@@ -308,7 +308,7 @@ fn json_format() {
     let path = write(dir.path(), "broken.skel", WITH_ERRORS);
     let r = check_path(&path, &["--message-format", "json"]);
     assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
-    let doc: serde_json::Value = serde_json::from_str(&r.stdout).expect("one JSON document");
+    let doc: serde_json::Value = serde_json::from_str(&r.stderr).expect("one JSON document");
     assert_eq!(doc["version"], 1);
     let diagnostics = doc["diagnostics"].as_array().expect("a diagnostics array");
     assert_eq!(diagnostics.len(), 2);
@@ -337,7 +337,7 @@ fn json_format() {
     // A clean run is still one document.
     let r = check(&["--message-format", "json"]);
     assert_eq!(r.code, 0);
-    let doc: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&r.stderr).unwrap();
     assert_eq!(doc["version"], 1);
     assert_eq!(doc["diagnostics"].as_array().map(Vec::len), Some(0));
 }
@@ -347,12 +347,12 @@ fn json_warning_severity_follows_deny_warnings() {
     let dir = tempfile::tempdir().unwrap();
     let path = write(dir.path(), "warned.skel", WARNING_ONLY);
     let r = check_path(&path, &["--message-format", "json"]);
-    let doc: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&r.stderr).unwrap();
     assert_eq!(doc["diagnostics"][0]["severity"], "warning");
     assert_eq!(doc["diagnostics"][0]["name"], "declared-not-placed");
     let r = check_path(&path, &["--message-format", "json", "--deny-warnings"]);
     assert_eq!(r.code, 1);
-    let doc: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&r.stderr).unwrap();
     assert_eq!(doc["diagnostics"][0]["severity"], "error");
 }
 
@@ -366,13 +366,9 @@ fn tree_prints_the_joint_tree() {
         "{}:\nbody  (rigid)\n  l_hip  x -120 30  y -45 45  z -30 45\n    l_knee  x 0 150\n      l_ankle  x -20 45\n        l_toe  (rigid)\n",
         path.display()
     );
-    assert!(r.stdout.starts_with(&expected), "{}", r.stdout);
-    assert!(
-        r.stdout
-            .ends_with("checked 1 skeleton: 0 errors, 0 warnings\n"),
-        "{}",
-        r.stdout
-    );
+    // The tree is the product, on standard output; the summary is with the diagnostics.
+    assert_eq!(r.stdout, expected);
+    assert_eq!(r.stderr, "checked 1 skeleton: 0 errors, 0 warnings\n");
     let r2 = check_path(&path, &["--tree=joint"]);
     assert_eq!(r.stdout, r2.stdout);
 }
@@ -416,9 +412,14 @@ fn tree_then_a_path_is_the_joint_tree_of_that_path() {
 }
 
 #[test]
-fn tree_with_json_is_a_usage_error() {
-    let r = check(&["--tree", "--message-format", "json"]);
-    assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
+fn tree_with_json_writes_the_tree_and_the_document_on_their_own_streams() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "leg.skel", LEG);
+    let r = check_path(&path, &["--tree", "--message-format", "json"]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    assert!(r.stdout.contains("l_knee  x 0 150"), "{}", r.stdout);
+    let doc: serde_json::Value = serde_json::from_str(&r.stderr).expect("one JSON document");
+    assert_eq!(doc["diagnostics"].as_array().map(Vec::len), Some(0));
 }
 
 #[test]
@@ -432,8 +433,8 @@ fn coords_beside_the_skeleton_are_used() {
     );
     let r = check_path(&skel, &["--message-format", "short"]);
     assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
-    let lines = short_lines(&r.stdout);
-    assert_eq!(lines.len(), 1, "{}", r.stdout);
+    let lines = short_lines(&r.stderr);
+    assert_eq!(lines.len(), 1, "{}", r.stderr);
     assert_eq!(lines[0].code, "E0302");
     assert_eq!(
         lines[0].file,
@@ -458,7 +459,7 @@ fn coords_flag_overrides_the_pair() {
         .arg(&good)
         .args(["--message-format", "short"]));
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
-    assert_eq!(r.stdout, "");
+    assert_eq!(r.stderr, "");
 
     // And the other way round: a bad --coords is reported against its own name.
     let bad = write(dir.path(), "bad.coords", "body: 0 0;\n");
@@ -469,13 +470,13 @@ fn coords_flag_overrides_the_pair() {
         .arg(&bad)
         .args(["--message-format", "short"]));
     assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
-    let lines = short_lines(&r.stdout);
+    let lines = short_lines(&r.stderr);
     assert!(
         lines.iter().all(|l| l.file == bad.display().to_string()),
         "{}",
-        r.stdout
+        r.stderr
     );
-    assert!(lines.iter().any(|l| l.code == "E0305"), "{}", r.stdout);
+    assert!(lines.iter().any(|l| l.code == "E0305"), "{}", r.stderr);
 }
 
 #[test]
@@ -503,8 +504,8 @@ fn a_coords_path_alone_finds_its_skeleton() {
     );
     let r = check_path(&coords, &["--message-format", "short"]);
     assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
-    let lines = short_lines(&r.stdout);
-    assert_eq!(lines.len(), 1, "{}", r.stdout);
+    let lines = short_lines(&r.stderr);
+    assert_eq!(lines.len(), 1, "{}", r.stderr);
     assert_eq!(
         (
             lines[0].file.as_str(),
@@ -520,13 +521,13 @@ fn a_coords_path_alone_finds_its_skeleton() {
         .arg(&skel)
         .arg(&coords)
         .args(["--message-format", "short"]));
-    assert_eq!(short_lines(&r.stdout).len(), 1, "{}", r.stdout);
+    assert_eq!(short_lines(&r.stderr).len(), 1, "{}", r.stderr);
 
     // A `.coords` with no skeleton beside it is an I/O problem.
     let lone = write(dir.path(), "lone.coords", LEG_COORDS);
     let r = check_path(&lone, &[]);
     assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
-    assert!(r.stdout.contains("lone.skel"), "{}", r.stdout);
+    assert!(r.stderr.contains("lone.skel"), "{}", r.stderr);
 }
 
 #[test]
@@ -535,15 +536,15 @@ fn stdin_is_read_for_dash() {
         .args(["check", "-", "--message-format", "short"])
         .write_stdin(WITH_ERRORS));
     assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
-    let lines = short_lines(&r.stdout);
-    assert_eq!(lines.len(), 2, "{}", r.stdout);
+    let lines = short_lines(&r.stderr);
+    assert_eq!(lines.len(), 2, "{}", r.stderr);
     assert_eq!(lines[0].file, "-");
     assert_eq!((lines[0].line, lines[0].column), (2, 9));
 
     let r = run(skelsim().args(["check", "-"]).write_stdin(LEG));
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
     assert!(r
-        .stdout
+        .stderr
         .contains("checked 1 skeleton: 0 errors, 0 warnings"));
 }
 
@@ -552,7 +553,7 @@ fn positions(text: &str) -> Vec<(usize, usize, String)> {
     let r = run(skelsim()
         .args(["check", "-", "--message-format", "short"])
         .write_stdin(text));
-    short_lines(&r.stdout)
+    short_lines(&r.stderr)
         .into_iter()
         .map(|l| (l.line, l.column, l.code))
         .collect()
@@ -572,7 +573,7 @@ fn crlf_input_reports_the_same_positions_as_lf() {
         let r = run(skelsim()
             .args(["check", "-", "--message-format", "json"])
             .write_stdin(text.to_string()));
-        let doc: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+        let doc: serde_json::Value = serde_json::from_str(&r.stderr).unwrap();
         doc["diagnostics"]
             .as_array()
             .unwrap()
@@ -601,7 +602,7 @@ fn columns_count_characters_not_bytes() {
     let r = run(skelsim()
         .args(["check", "-", "--message-format", "json"])
         .write_stdin(text));
-    let doc: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&r.stderr).unwrap();
     let d = &doc["diagnostics"][0];
     assert_eq!(d["primary"]["start"]["column"], col);
     assert_eq!(d["primary"]["end"]["column"], col + 3);
@@ -618,19 +619,19 @@ fn a_folder_is_searched_recursively_and_every_file_is_reported() {
     write(dir.path(), "notes.txt", "not a skeleton");
     let r = check_path(dir.path(), &["--message-format", "short"]);
     assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
-    let lines = short_lines(&r.stdout);
-    assert_eq!(lines.len(), 2, "{}", r.stdout);
+    let lines = short_lines(&r.stderr);
+    assert_eq!(lines.len(), 2, "{}", r.stderr);
     assert!(
         lines.iter().all(|l| l.file.ends_with("b.skel")),
         "{}",
-        r.stdout
+        r.stderr
     );
 
     let r = check_path(dir.path(), &[]);
     assert!(
-        r.stdout
+        r.stderr
             .ends_with("checked 2 skeletons: 2 errors, 0 warnings\n"),
         "{}",
-        r.stdout
+        r.stderr
     );
 }

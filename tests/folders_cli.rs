@@ -23,9 +23,9 @@ fn stdout_of(output: &std::process::Output) -> String {
     String::from_utf8_lossy(&output.stdout).into_owned()
 }
 
-/// `check`'s summary line, "checked N skeletons: …".
+/// `check`'s summary line, "checked N skeletons: …" (with the diagnostics, on stderr).
 fn checked(output: &std::process::Output) -> String {
-    stdout_of(output)
+    stderr_of(output)
         .lines()
         .find(|l| l.starts_with("checked "))
         .unwrap_or_default()

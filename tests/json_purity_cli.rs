@@ -1,6 +1,6 @@
 //! `--message-format json` writes one JSON document and nothing else on its stream, with the
-//! files that cannot be read (E0901) inside it: `check` on standard output, `run` and
-//! `import` on standard error. (Issue 13, item 11.)
+//! files that cannot be read (E0901) inside it, on standard error, as every command's
+//! diagnostics. (Issue 13, items 11 and 12.)
 
 mod common;
 use common::{skelsim, ROOT};
@@ -26,11 +26,11 @@ fn check_reports_a_missing_file_inside_the_document() {
         .output()
         .unwrap();
     assert_eq!(run.status.code(), Some(2));
-    assert_eq!(one_document(&run.stdout), ["E0901"]);
+    assert_eq!(one_document(&run.stderr), ["E0901"]);
     assert!(
-        run.stderr.is_empty(),
+        run.stdout.is_empty(),
         "{}",
-        String::from_utf8_lossy(&run.stderr)
+        String::from_utf8_lossy(&run.stdout)
     );
 }
 
@@ -92,8 +92,8 @@ fn an_unreadable_file_counts_in_the_human_summary() {
         .arg(dir.path())
         .output()
         .unwrap();
-    let stdout = String::from_utf8_lossy(&run.stdout);
-    assert_eq!(run.status.code(), Some(2), "{stdout}");
-    assert!(stdout.contains("error[E0901]: cannot read"), "{stdout}");
-    assert!(stdout.contains(": 1 error, "), "{stdout}");
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("error[E0901]: cannot read"), "{stderr}");
+    assert!(stderr.contains(": 1 error, "), "{stderr}");
 }

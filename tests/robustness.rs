@@ -513,7 +513,8 @@ fn skelsim() -> Command {
     cmd
 }
 
-/// Runs `skelsim check` on `path` and returns the exit code and stdout; never a crash.
+/// Runs `skelsim check` on `path` and returns the exit code and all it wrote: the trees of
+/// `--tree` (stdout), then the diagnostics (stderr); never a crash.
 fn run_check(path: &std::path::Path, args: &[&str]) -> (i32, String) {
     let output = skelsim()
         .arg("check")
@@ -521,15 +522,17 @@ fn run_check(path: &std::path::Path, args: &[&str]) -> (i32, String) {
         .arg(path)
         .output()
         .expect("run skelsim");
-    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
-    let stderr = String::from_utf8_lossy(&output.stderr);
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
     let code = output
         .status
         .code()
         .unwrap_or_else(|| panic!("skelsim was killed by a signal: {stderr}"));
     assert_ne!(code, 101, "skelsim panicked: {stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
-    (code, stdout)
+    (
+        code,
+        String::from_utf8_lossy(&output.stdout).into_owned() + &stderr,
+    )
 }
 
 fn has_code(out: &str) -> bool {
@@ -582,7 +585,7 @@ fn the_binary_survives_deep_and_garbage_files() {
             .output()
             .unwrap();
         assert_eq!(output.status.code(), Some(1), "case {case}");
-        assert!(has_code(&String::from_utf8_lossy(&output.stdout)));
+        assert!(has_code(&String::from_utf8_lossy(&output.stderr)));
     }
 }
 

@@ -570,10 +570,6 @@ fn main() {
                 target: target.map(glam::DVec3::from),
                 fov,
             };
-            if eye.is_some() && eye == target {
-                eprintln!("error: --eye and --target are the same point: the camera has no direction to look in\nhelp: put the eye away from what it looks at, e.g. --eye 2,1.5,4");
-                std::process::exit(skel::exit::USAGE_OR_IO);
-            }
             let command = RenderCommand {
                 input,
                 coords,
@@ -624,7 +620,8 @@ fn main() {
                 strict,
                 output,
                 fps,
-                color: colour(color, std::io::stdout().is_terminal()),
+                // Its diagnostics go to standard error, as every command's.
+                color: colour(color, std::io::stderr().is_terminal()),
             };
             skel::repl::run(
                 &command,
@@ -640,7 +637,8 @@ fn main() {
             deny_warnings,
             color,
         } => {
-            let color = colour(color, std::io::stdout().is_terminal());
+            // Its diagnostics go to standard error, as every command's.
+            let color = colour(color, std::io::stderr().is_terminal());
             let options = CheckOptions {
                 paths,
                 coords,
@@ -651,12 +649,6 @@ fn main() {
                     TreeArg::Binary => TreeKind::Binary,
                 }),
             };
-            if options.tree.is_some() && options.format == Format::Json {
-                eprintln!(
-                    "error: --tree prints text and cannot be combined with --message-format json"
-                );
-                std::process::exit(skel::exit::USAGE_OR_IO);
-            }
             let stdout = std::io::stdout();
             let stderr = std::io::stderr();
             skel::check::run(&options, &mut stdout.lock(), &mut stderr.lock())

@@ -204,6 +204,42 @@ pub fn sequence_bounds(frames: &Frames) -> Bounds {
     bounds
 }
 
+/// Why `view` of `frames` cannot be drawn, if it cannot: a perspective eye at the very point
+/// it looks at (given, or by default the sequence's centre) has no direction to look in, and
+/// would draw a blank picture.
+pub fn view_problem(view: View, frames: &Frames) -> Option<String> {
+    let View::Perspective {
+        eye: Some(eye),
+        target,
+        ..
+    } = view
+    else {
+        return None;
+    };
+    let bounds = sequence_bounds(frames);
+    let looked_at = target.unwrap_or(bounds.centre());
+    // A millionth of the framed box: nearer than that, the direction is rounding noise.
+    let near = bounds.size().length() * 1e-6;
+    ((looked_at - eye).length() <= near).then(|| {
+        let point = |p: DVec3| {
+            [p.x, p.y, p.z]
+                .map(|v| skel_diagnostics::decimal(v, 4))
+                .join(",")
+        };
+        match target {
+            Some(_) => format!(
+                "--eye and --target are the same point ({}): the camera has no direction to look in",
+                point(eye)
+            ),
+            None => format!(
+                "--eye {} is the point the camera looks at (the sequence's centre, as no --target \
+                 is given): the camera has no direction to look in",
+                point(eye)
+            ),
+        }
+    })
+}
+
 /// The cameras of a layout, fitted to a sequence: the same framing for every frame, so a
 /// played sequence does not jump about.
 pub fn cameras(layout: &Layout, frames: &Frames) -> Vec<Camera> {
