@@ -17,13 +17,18 @@
 //!
 //! The requirement: at least 100 MB/s. Sample counts are small (10) so the run takes a
 //! minute or two.
+//!
+//! For instruction counts, which the machine's load does not move, `SKEL_FMT_PROFILE=100k`
+//! (any label of [`SIZES`]) makes the binary build that one input and format, verify and
+//! parse it once each, with no timing: `SKEL_FMT_PROFILE=100k valgrind --tool=callgrind
+//! --toggle-collect=format::format_once target/release/deps/format-*` counts the format
+//! alone (`format::verify_once`, `format::parse_once`: the verification, the parse;
+//! docs/performance.md).
 
 // A benchmark reports what it measures on stderr; the print lints are for libraries.
 #![allow(clippy::print_stderr)]
 
-use criterion::{
-    criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,
-};
+use criterion::{criterion_group, BenchmarkId, Criterion, SamplingMode, Throughput};
 use skel_diagnostics::FileId;
 use skel_fmt::FormatOptions;
 use std::hint::black_box;
@@ -82,8 +87,8 @@ struct Input {
     formatted: String,
 }
 
-fn inputs() -> Vec<Input> {
-    SIZES
+fn inputs(sizes: &[(usize, &'static str)]) -> Vec<Input> {
+    sizes
         .iter()
         .map(|&(n, label)| {
             let g = skel_gen::skeleton(n, SEED);
@@ -134,7 +139,7 @@ fn group<R>(c: &mut Criterion, name: &str, inputs: &[Input], work: impl Fn(&Inpu
 }
 
 fn bench(c: &mut Criterion) {
-    let inputs = inputs();
+    let inputs = inputs(&SIZES);
     let options = FormatOptions::default();
     group(c, "format", &inputs, |input| {
         skel_fmt::format_skeleton(&input.text, &options).unwrap()
@@ -147,5 +152,45 @@ fn bench(c: &mut Criterion) {
     });
 }
 
+/// One format, one verification and one parse of one input, for a profiler: see the
+/// module's documentation.
+fn profile(label: &str) {
+    let size = SIZES.iter().find(|s| s.1 == label);
+    let size = *size.unwrap_or_else(|| panic!("SKEL_FMT_PROFILE={label}: not one of {SIZES:?}"));
+    let input = &inputs(&[size])[0];
+    let out = format_once(black_box(&input.text));
+    assert_eq!(out.as_deref(), Ok(input.formatted.as_str()));
+    assert_eq!(verify_once(black_box(input)), Ok(()));
+    let parsed = parse_once(black_box(&input.text));
+    assert!(parsed.diagnostics.is_empty());
+}
+
+// What a profiler counts, each alone (`--toggle-collect=format::format_once`, `verify_once`,
+// `parse_once`); the setup's formats and parses are not counted.
+
+#[inline(never)]
+fn format_once(text: &str) -> Result<String, skel_fmt::FormatError> {
+    skel_fmt::format_skeleton(text, &FormatOptions::default())
+}
+
+#[inline(never)]
+fn verify_once(input: &Input) -> Result<(), skel_fmt::FormatError> {
+    skel_fmt::verify(&input.text, &input.formatted)
+}
+
+#[inline(never)]
+fn parse_once(text: &str) -> skel_syntax::ParsedSkeleton {
+    skel_syntax::parse_skeleton(text, FileId(0))
+}
+
 criterion_group!(benches, bench);
-criterion_main!(benches);
+
+fn main() {
+    match std::env::var("SKEL_FMT_PROFILE") {
+        Ok(label) => profile(&label),
+        Err(_) => {
+            benches();
+            Criterion::default().configure_from_args().final_summary();
+        }
+    }
+}
