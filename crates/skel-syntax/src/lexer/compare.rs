@@ -12,7 +12,10 @@
 //! The same tokens make the same parse — every parser reads only the tokens' kinds and texts
 //! — so the same tree, the same diagnostics and, after the checker, the same figure.
 
-use super::{scan_word, skip_trivia_noting, starts_word, word_or_bad_char, CLASS, WORD};
+use super::{
+    scan_word, skip_ascii_space, skip_trivia_noting, starts_word, word_or_bad_char, CLASS, SPACE,
+    WORD,
+};
 use crate::token::Tok;
 use std::collections::VecDeque;
 use std::ops::Range;
@@ -62,6 +65,11 @@ pub fn compare_lexemes(
             (false, true) => return Err(token_difference(i, token_end(b, j))),
             (true, true) => {}
         }
+        let (ai, aj) = agreeing_lexemes(&a.as_bytes()[i..], &b.as_bytes()[j..]);
+        if ai > 0 {
+            (i, j) = (i + ai, j + aj);
+            continue;
+        }
         if let Some(len) = same_ascii_token(a.as_bytes(), i, b.as_bytes(), j) {
             (i, j) = (i + len, j + len);
             continue;
@@ -73,6 +81,61 @@ pub fn compare_lexemes(
         (i, j) = (ie, je);
     }
     pending.finish(a.len(), b.len())
+}
+
+/// How far `a` and `b`, both at the start of a token, hold the same tokens and no comment,
+/// found without lexing: stretches of the same bytes without a `/` (so without a comment),
+/// separated by white space in both (which may differ: one space or many, a line break).
+/// The end is just after white space in both texts, so no byte after it decides where a
+/// token before it ends; `(0, 0)` when there is no such stretch. A formatted text and its
+/// input mostly differ only in their white space (the indentation, the columns of aligned
+/// declarations), so most of both texts is compared here, eight bytes at a time where they
+/// agree, and the lexeme-by-lexeme comparison only sees the rest.
+#[inline]
+fn agreeing_lexemes(a: &[u8], b: &[u8]) -> (usize, usize) {
+    let is_space = |c: Option<&u8>| c.is_some_and(|&c| CLASS[c as usize] == SPACE);
+    let (mut i, mut j) = (0, 0);
+    loop {
+        let same = agreeing_without_slash(&a[i..], &b[j..]);
+        if is_space(a.get(i + same)) && is_space(b.get(j + same)) {
+            (i, j) = (skip_ascii_space(a, i + same), skip_ascii_space(b, j + same));
+            continue;
+        }
+        // The last stretch counts up to its last white space byte, if it has one.
+        return match a[i..i + same]
+            .iter()
+            .rposition(|&c| CLASS[c as usize] == SPACE)
+        {
+            Some(last_space) => (i + last_space + 1, j + last_space + 1),
+            None => (i, j),
+        };
+    }
+}
+
+/// How many bytes `a` and `b` agree on from their start, up to (not including) the first `/`.
+fn agreeing_without_slash(a: &[u8], b: &[u8]) -> usize {
+    const SLASHES: u64 = u64::from_le_bytes([b'/'; 8]);
+    const LOW: u64 = u64::from_le_bytes([0x01; 8]);
+    const HIGH: u64 = u64::from_le_bytes([0x80; 8]);
+    let n = a.len().min(b.len());
+    let mut at = 0;
+    while at + 8 <= n {
+        let x = u64::from_le_bytes(a[at..at + 8].try_into().expect("8 bytes"));
+        let y = u64::from_le_bytes(b[at..at + 8].try_into().expect("8 bytes"));
+        // A byte of `slash` is 0 exactly where `x` has a `/`; the classic test marks the
+        // lowest such byte exactly (marks above it may be false, and are never used).
+        let slash = x ^ SLASHES;
+        let stop = (x ^ y) | ((slash.wrapping_sub(LOW) & !slash & HIGH) >> 7);
+        if stop != 0 {
+            // Little-endian: the lowest marked byte is the first that differs or is a `/`.
+            return at + stop.trailing_zeros() as usize / 8;
+        }
+        at += 8;
+    }
+    while at < n && a[at] == b[at] && a[at] != b'/' {
+        at += 1;
+    }
+    at
 }
 
 /// The fast path, for the common case: the tokens at `a[i..]` and `b[j..]` are the same
@@ -317,6 +380,35 @@ mod tests {
         assert!(!same("a /* c */", "a /* d */"));
         assert!(!same("/* c */ /* d */", "/* d */ /* c */"));
         assert!(!same("a", "a /* c"), "an unclosed comment");
+    }
+
+    /// The stretches compared without lexing (`agreeing_lexemes`) end where a token may go on
+    /// or a comment start, at every position in and around an eight-byte step.
+    #[test]
+    fn agreeing_stretches_end_where_a_token_may_go_on() {
+        for n in 1..20 {
+            let word = "w".repeat(n);
+            let same_tokens = [
+                (format!("{word} x"), format!("{word}\n    x")),
+                (format!("{word}  {word};"), format!("{word} {word} ;")),
+                (format!("a {word}/* c */b"), format!("a {word} /* c */ b")),
+            ];
+            for (a, b) in &same_tokens {
+                assert!(same(a, b), "{a:?} against {b:?}");
+            }
+            let other_tokens = [
+                (format!("{word} x"), format!("{word}x")),
+                (format!("{word} x"), format!("{word} xy")),
+                (format!("{word} x /* c */"), format!("{word} x /* d */")),
+                (format!("{word} x"), format!("{word} x/* c */")),
+                (format!("{word}é x"), format!("{word} é x")),
+                (format!("{word} ab"), format!("{word} a b")),
+            ];
+            for (a, b) in &other_tokens {
+                assert!(!same(a, b), "{a:?} against {b:?}");
+                assert!(!same(b, a), "{b:?} against {a:?}");
+            }
+        }
     }
 
     #[test]
