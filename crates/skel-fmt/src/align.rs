@@ -109,28 +109,29 @@ fn flush(rows: &Rows, run: &[usize], out: &mut Pads, widths: &mut Vec<usize>) {
     }
     let rows_in = || run.iter().filter_map(|&i| rows.rows[i].as_ref());
     let cells = |r: &Row| &rows.cells[r.cells.clone()];
-    let name = rows_in().map(|r| r.name_width).max().unwrap_or(0);
+    let mut name = 0;
     widths.clear();
     for r in rows_in() {
-        for (c, &(w, _)) in cells(r).iter().enumerate() {
-            match widths.get_mut(c) {
-                Some(max) => *max = (*max).max(w),
-                None => widths.push(w),
-            }
+        name = name.max(r.name_width);
+        let row_cells = cells(r);
+        if widths.len() < row_cells.len() {
+            widths.resize(row_cells.len(), 0);
+        }
+        for (max, &(w, _)) in widths.iter_mut().zip(row_cells) {
+            *max = (*max).max(w);
         }
     }
     for (&i, row) in run.iter().zip(rows_in()) {
         let from = out.pads.len();
-        let row_cells = cells(row);
-        for (c, &(w, align)) in row_cells.iter().enumerate() {
-            let mut pad = if c == 0 { name - row.name_width } else { 0 };
-            if c > 0 && row_cells[c - 1].1 == Align::Left {
-                pad += widths[c - 1] - row_cells[c - 1].0;
-            }
-            if align == Align::Right {
-                pad += widths[c] - w;
-            }
-            out.pads.push(pad);
+        // What the cell before leaves to pad: the name's padding, or a left-aligned cell's.
+        let mut left_over = name - row.name_width;
+        for (&(w, align), &widest) in cells(row).iter().zip(widths.iter()) {
+            let (before, after) = match align {
+                Align::Right => (widest - w, 0),
+                Align::Left => (0, widest - w),
+            };
+            out.pads.push(left_over + before);
+            left_over = after;
         }
         out.at[i] = Some(from..out.pads.len());
     }

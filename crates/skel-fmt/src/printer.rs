@@ -15,6 +15,7 @@
 use crate::line_endings::LineEnding;
 use crate::options::FormatOptions;
 use skel_syntax::token::Comment;
+use std::cell::Cell;
 
 /// What goes before a token.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -28,6 +29,33 @@ pub(crate) enum Sep {
 }
 
 pub(crate) const SPACE: Sep = Sep::Space { pad: 0 };
+
+/// Widths in characters of the short texts of a file (names, numbers). In an ASCII file (most
+/// files) a width is a length, which the file's one test says, rather than each name's
+/// bytes; otherwise it is the bytes but UTF-8's continuation bytes (`chars().count()` would
+/// pay, for every name, the set-up of a path made for long texts).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Widths {
+    ascii: bool,
+}
+
+impl Widths {
+    /// For the texts of `text` and the ASCII texts the formatter writes (`begin`, numbers).
+    pub fn of_file(text: &str) -> Widths {
+        Widths {
+            ascii: text.is_ascii(),
+        }
+    }
+
+    #[inline]
+    pub fn of(self, s: &str) -> usize {
+        if self.ascii {
+            s.len()
+        } else {
+            s.bytes().filter(|&b| (b as i8) >= -0x40).count()
+        }
+    }
+}
 
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct CommentInfo {
@@ -54,10 +82,8 @@ pub(crate) fn classify(text: &str, comments: &[Comment]) -> Vec<CommentInfo> {
         .map(|c| {
             let (start, end) = (c.span.start as usize, c.span.end as usize);
             let before = &bytes[..start];
-            let line_start = before
-                .iter()
-                .rposition(|&b| b == b'\n')
-                .map_or(0, |i| i + 1);
+            // `rfind` searches a word at a time (`rposition` byte by byte).
+            let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
             let own_line = before[line_start..].iter().all(|b| b.is_ascii_whitespace());
             let after = &bytes[end..];
             let next = after
@@ -100,12 +126,17 @@ fn directive(comment: &str) -> Option<bool> {
 }
 
 /// Prefix sums over the comments, to ask "how wide are / do any force a break among the
-/// comments inside this span" in O(log n).
+/// comments inside this span". Each pass over a file asks about spans in the order of their
+/// ends (declarations and the gaps between them in source order, nodes children first), and
+/// most spans hold no comment, so a cursor answers in amortized constant time where a
+/// binary search per span cost a tenth of the layout.
 pub(crate) struct CommentIndex {
     starts: Vec<usize>,
     width: Vec<usize>,
     forcing: Vec<u32>,
     own_line: Vec<u32>,
+    /// The last query's end, and how many comments start before it.
+    cursor: Cell<(usize, usize)>,
 }
 
 impl CommentIndex {
@@ -125,6 +156,7 @@ impl CommentIndex {
             width,
             forcing,
             own_line,
+            cursor: Cell::new((0, 0)),
         }
     }
 
@@ -134,11 +166,31 @@ impl CommentIndex {
         self.own_line[b] > self.own_line[a]
     }
 
+    /// The comments that start inside `start..end`, as a range of their indices.
     fn range(&self, start: usize, end: usize) -> (usize, usize) {
-        (
-            self.starts.partition_point(|&s| s < start),
-            self.starts.partition_point(|&s| s < end),
-        )
+        let before_end = self.starts_before(end);
+        if before_end == 0 || self.starts[before_end - 1] < start {
+            return (before_end, before_end);
+        }
+        let from = self.starts[..before_end].partition_point(|&s| s < start);
+        (from, before_end)
+    }
+
+    /// How many comments start before `end`: walked on from the last query's answer when
+    /// `end` is not before its end (a few steps at most, usually none), searched otherwise.
+    fn starts_before(&self, end: usize) -> usize {
+        const WALK: usize = 8;
+        let (last_end, mut before) = self.cursor.get();
+        let starts = &self.starts;
+        if end < last_end || starts.get(before + WALK).is_some_and(|&s| s < end) {
+            before = starts.partition_point(|&s| s < end);
+        } else {
+            while starts.get(before).is_some_and(|&s| s < end) {
+                before += 1;
+            }
+        }
+        self.cursor.set((end, before));
+        before
     }
 
     /// Width the comments strictly inside `start..end` add on one line (each with a space).
@@ -162,6 +214,7 @@ pub(crate) struct Printer<'a> {
     options: &'a FormatOptions,
     /// The file's own line ending, for every line break written (`line_endings`).
     eol: LineEnding,
+    widths: Widths,
     pub out: String,
     /// Characters on the current output line.
     pub col: usize,
@@ -189,6 +242,7 @@ impl<'a> Printer<'a> {
             text,
             options,
             eol: LineEnding::of(text),
+            widths: Widths::of_file(text),
             out: String::with_capacity(text.len() + text.len() / 8),
             col: 0,
             line_level: 0,
@@ -221,13 +275,10 @@ impl<'a> Printer<'a> {
     }
 
     /// [`Self::write`] for a token's text, which holds no line break.
+    #[inline]
     fn write_token(&mut self, s: &str) {
         self.out.push_str(s);
-        self.col += if s.is_ascii() {
-            s.len()
-        } else {
-            s.chars().count()
-        };
+        self.col += self.widths.of(s);
     }
 
     fn space(&mut self) {
@@ -235,8 +286,17 @@ impl<'a> Printer<'a> {
         self.col += 1;
     }
 
+    /// Writes `n` spaces: a few (a separator, an alignment pad) one at a time, which costs
+    /// less than a copy; an indentation as one copy.
+    #[inline]
     fn spaces(&mut self, n: usize) {
         const SPACES: &str = "                                                                ";
+        if n <= 4 {
+            for _ in 0..n {
+                self.out.push(' ');
+            }
+            return;
+        }
         let mut n = n;
         while n > 0 {
             let k = n.min(SPACES.len());
@@ -360,7 +420,8 @@ impl<'a> Printer<'a> {
     /// Writes a token (its source span, and the text to write, which may differ for numbers)
     /// after its separator. `comment_level` is where own-line comments before it go, and where
     /// it goes itself if a comment ends the line before it. Returns the output offset of the
-    /// token's text.
+    /// token's text, which holds no line break ([`Self::token_as_written`] may).
+    #[inline]
     pub fn token(
         &mut self,
         start: usize,
@@ -369,6 +430,34 @@ impl<'a> Printer<'a> {
         sep: Sep,
         comment_level: usize,
     ) -> usize {
+        debug_assert!(!text.contains('\n'), "{text:?} spans lines");
+        self.separate(start, text, sep, comment_level);
+        let at = self.out.len();
+        self.write_token(text);
+        self.token_written(end);
+        at
+    }
+
+    /// [`Self::token`] for a text that may span lines: what stands where it does not belong
+    /// (a declaration inside a second description), printed as written.
+    pub fn token_as_written(
+        &mut self,
+        start: usize,
+        end: usize,
+        text: &str,
+        sep: Sep,
+        comment_level: usize,
+    ) -> usize {
+        self.separate(start, text, sep, comment_level);
+        let at = self.out.len();
+        self.write(text);
+        self.token_written(end);
+        at
+    }
+
+    /// Writes the comments before a token at `start` and the separator before its `text`.
+    #[inline]
+    fn separate(&mut self, start: usize, text: &str, sep: Sep, comment_level: usize) {
         let blank_ok = matches!(sep, Sep::Line { blank: true, .. });
         self.comments_before(start, comment_level, blank_ok, None);
         match sep {
@@ -390,17 +479,34 @@ impl<'a> Printer<'a> {
             Sep::Glue if self.after_comment && !text.starts_with([')', ';', ':']) => self.space(),
             Sep::Glue => {}
         }
-        let at = self.out.len();
-        if text.contains('\n') {
-            // A declaration inside a second description, printed as written, can span lines.
-            self.write(text);
-        } else {
-            self.write_token(text);
-        }
+    }
+
+    fn token_written(&mut self, end: usize) {
         self.last_src_end = end;
         self.pending_newline = false;
         self.after_comment = false;
-        at
+    }
+
+    /// Writes the rest of an entry after its name — `:`, each cell (its pad, text and width in
+    /// characters) after a space and its pad, `;` — where the caller knows that no comment
+    /// lies (a row: see [`crate::align`]), so none is looked for; `end` is where the entry
+    /// ends in the source. The same bytes as [`Self::token`] with `Sep::Glue` for `:` and `;`
+    /// and `Sep::Space { pad }` for the cells.
+    pub fn row_after_name<'t>(
+        &mut self,
+        cells: impl Iterator<Item = (usize, std::borrow::Cow<'t, str>, usize)>,
+        end: usize,
+    ) {
+        self.out.push(':');
+        self.col += 1;
+        for (pad, text, width) in cells {
+            self.spaces(1 + pad);
+            self.out.push_str(&text);
+            self.col += 1 + pad + width;
+        }
+        self.out.push(';');
+        self.col += 1;
+        self.token_written(end);
     }
 
     /// The whole source text.

@@ -16,7 +16,7 @@
 use crate::align::{self, Align, Pads, Row, Rows};
 use crate::numbers;
 use crate::options::FormatOptions;
-use crate::printer::{classify, CommentIndex, Printer, Sep, SPACE};
+use crate::printer::{classify, CommentIndex, Printer, Sep, Widths, SPACE};
 use skel_syntax::token::WordKind;
 use skel_syntax::tree::{CompoundParts, Decl, LimbParts, NodeId, NodeKind, SkelTree, TopItem};
 
@@ -53,7 +53,7 @@ struct Measure {
     must_break: Vec<bool>,
 }
 
-fn measure(text: &str, tree: &SkelTree, index: &CommentIndex) -> Measure {
+fn measure(text: &str, tree: &SkelTree, index: &CommentIndex, widths: Widths) -> Measure {
     let n = tree.nodes.len();
     let mut tok = vec![0usize; n];
     let mut flat_width = vec![0usize; n];
@@ -68,11 +68,11 @@ fn measure(text: &str, tree: &SkelTree, index: &CommentIndex) -> Measure {
         tok[id] = match node.kind {
             NodeKind::Compound { .. } => {
                 let head = tree.compound(id as NodeId).and_then(|c| c.head);
-                let head = head.map_or(0, |h| chars(&text[h.range()]) + 1);
+                let head = head.map_or(0, |h| widths.of(&text[h.range()]) + 1);
                 5 + head + kids_tok + 4
             }
             NodeKind::Limb { .. } => 2 + kids_tok.saturating_sub(1),
-            _ => chars(&text[node.span.range()]),
+            _ => widths.of(&text[node.span.range()]),
         };
         let (s, e) = (node.span.start as usize, node.span.end as usize);
         let (width, forces) = match node.kind {
@@ -96,6 +96,7 @@ fn decl_row(
     tree: &SkelTree,
     decl: &Decl,
     index: &CommentIndex,
+    widths: Widths,
     cells: &mut Vec<(usize, Align)>,
 ) -> Option<Row> {
     let words = tree.decl_words(decl);
@@ -113,7 +114,7 @@ fn decl_row(
             cells.truncate(from);
             return None;
         };
-        cells.push((chars(&text[w[0].span.range()]), Align::Left));
+        cells.push((widths.of(&text[w[0].span.range()]), Align::Left));
         cells.push((
             numbers::canonical_cow(&text[w[1].span.range()]).len(),
             Align::Right,
@@ -126,16 +127,9 @@ fn decl_row(
     Some(Row {
         start: decl.name.start as usize,
         end: semi.end as usize,
-        name_width: chars(&text[decl.name.range()]) + 1,
+        name_width: widths.of(&text[decl.name.range()]) + 1,
         cells: from..cells.len(),
     })
-}
-
-/// The characters of a short text (a name, a number), which is its bytes but UTF-8's
-/// continuation bytes: `chars().count()` pays, for every name, the set-up of a path made for
-/// long texts.
-fn chars(s: &str) -> usize {
-    s.bytes().filter(|&b| (b as i8) >= -0x40).count()
 }
 
 /// Finds the `:` after a declaration's name (only white space and comments come between).
@@ -164,7 +158,8 @@ pub(crate) fn format(
 ) -> (String, OutSpans) {
     let comments = classify(text, &tree.comments);
     let index = CommentIndex::new(text, &comments);
-    let m = measure(text, tree, &index);
+    let widths = Widths::of_file(text);
+    let m = measure(text, tree, &index, widths);
     let mut p = Printer::new(text, options, comments);
     let mut spans = OutSpans::default();
     if ranges {
@@ -172,21 +167,10 @@ pub(crate) fn format(
         spans.decls = vec![(0, 0); tree.decls.len()];
     }
 
-    // Alignment runs of declarations.
+    // The declarations that are rows (no comment inside: written at once), and the alignment
+    // of their runs.
+    let rows = decl_rows(text, tree, &index, widths);
     let pads = if options.align {
-        let mut rows = Rows {
-            rows: Vec::with_capacity(tree.top.len()),
-            cells: Vec::with_capacity(tree.words.len()),
-        };
-        for item in &tree.top {
-            let row = match *item {
-                TopItem::Decl(d) => {
-                    decl_row(text, tree, &tree.decls[d as usize], &index, &mut rows.cells)
-                }
-                TopItem::Node(_) => None,
-            };
-            rows.rows.push(row);
-        }
         align::pads(text, &rows, &index)
     } else {
         Pads::default()
@@ -214,13 +198,71 @@ pub(crate) fn format(
         };
         match *item {
             TopItem::Decl(d) => {
-                let span = decl(&mut p, tree, d, sep, pads.get(i));
+                let span = match &rows.rows[i] {
+                    Some(r) => row(
+                        &mut p,
+                        tree,
+                        d,
+                        sep,
+                        &rows.cells[r.cells.clone()],
+                        pads.get(i),
+                    ),
+                    None => decl(&mut p, tree, d, sep, pads.get(i)),
+                };
                 spans.decl(d as usize, span);
             }
             TopItem::Node(n) => node(&mut p, tree, &m, n, sep, 0, true, &mut spans),
         }
     }
     (p.finish(), spans)
+}
+
+/// The rows of the top-level items: `Some` for a declaration that [`decl_row`] takes.
+fn decl_rows(text: &str, tree: &SkelTree, index: &CommentIndex, widths: Widths) -> Rows {
+    let mut rows = Rows {
+        rows: Vec::with_capacity(tree.top.len()),
+        cells: Vec::with_capacity(tree.words.len()),
+    };
+    for item in &tree.top {
+        let row = match *item {
+            TopItem::Decl(d) => {
+                let decl = &tree.decls[d as usize];
+                decl_row(text, tree, decl, index, widths, &mut rows.cells)
+            }
+            TopItem::Node(_) => None,
+        };
+        rows.rows.push(row);
+    }
+    rows
+}
+
+/// [`decl`] for a declaration that is a row ([`decl_row`]: no comment inside, a `;`), whose
+/// tokens after the name are written at once, with no comment to look for between them;
+/// `cells` are its cells' widths.
+fn row(
+    p: &mut Printer<'_>,
+    tree: &SkelTree,
+    d: u32,
+    sep: Sep,
+    cells: &[(usize, Align)],
+    pads: Option<&[usize]>,
+) -> (usize, usize) {
+    let decl = tree.decls[d as usize];
+    let name = decl.name.range();
+    let start = p.token(name.start, name.end, p.src(name.start, name.end), sep, 0);
+    let text = p.source();
+    let words = tree.decl_words(&decl).iter().zip(cells).enumerate();
+    let cells = words.map(|(k, (word, &(width, _)))| {
+        let raw = &text[word.span.range()];
+        let pad = pads.map_or(0, |p| p[k]);
+        match word.kind {
+            WordKind::Number => (pad, numbers::canonical_cow(raw), width),
+            _ => (pad, raw.into(), width),
+        }
+    });
+    let end = decl.semi.map_or(decl.span.end, |semi| semi.end);
+    p.row_after_name(cells, end as usize);
+    (start, p.out.len())
 }
 
 fn decl(
@@ -522,15 +564,13 @@ fn open(
                 next: 0,
             });
         }
-        _ => {
-            let name = p.src(node.span.start as usize, node.span.end as usize);
-            let at = p.token(
-                node.span.start as usize,
-                node.span.end as usize,
-                name,
-                sep,
-                comment_level,
-            );
+        kind => {
+            let (start, end) = (node.span.start as usize, node.span.end as usize);
+            let name = p.src(start, end);
+            let at = match kind {
+                NodeKind::Joint => p.token(start, end, name, sep, comment_level),
+                _ => p.token_as_written(start, end, name, sep, comment_level),
+            };
             spans.node(i, (at, p.out.len()));
         }
     }
