@@ -431,26 +431,36 @@ impl<'a> Printer<'a> {
         comment_level: usize,
     ) -> usize {
         debug_assert!(!text.contains('\n'), "{text:?} spans lines");
-        self.separate(start, text, sep, comment_level);
-        let at = self.out.len();
-        self.write_token(text);
-        self.token_written(end);
-        at
+        let token = (start, end, text);
+        self.token_written_by(token, sep, comment_level, Self::write_token)
     }
 
     /// [`Self::token`] for a text that may span lines: what stands where it does not belong
     /// (a declaration inside a second description), printed as written.
     pub fn token_as_written(
         &mut self,
-        start: usize,
-        end: usize,
+        span: (usize, usize),
         text: &str,
         sep: Sep,
+        level: usize,
+    ) -> usize {
+        self.token_written_by((span.0, span.1, text), sep, level, Self::write)
+    }
+
+    /// The separator, then the token's `(start, end, text)` by `write`; the output offset of
+    /// its text. Always inlined, as one body per `write`: the two functions above are the
+    /// layout's innermost calls.
+    #[inline(always)]
+    fn token_written_by(
+        &mut self,
+        (start, end, text): (usize, usize, &str),
+        sep: Sep,
         comment_level: usize,
+        write: impl FnOnce(&mut Self, &str),
     ) -> usize {
         self.separate(start, text, sep, comment_level);
         let at = self.out.len();
-        self.write(text);
+        write(self, text);
         self.token_written(end);
         at
     }

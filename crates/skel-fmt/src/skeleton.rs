@@ -569,7 +569,7 @@ fn open(
             let name = p.src(start, end);
             let at = match kind {
                 NodeKind::Joint => p.token(start, end, name, sep, comment_level),
-                _ => p.token_as_written(start, end, name, sep, comment_level),
+                _ => p.token_as_written((start, end), name, sep, comment_level),
             };
             spans.node(i, (at, p.out.len()));
         }
