@@ -5,7 +5,10 @@ use crate::files::{outputs_are_safe, roles, Role};
 use crate::play::{OpenBrowser, PlayCommand};
 use crate::render::{Mode, RenderCommand, Views};
 use crate::sim::{FramesFormat, RunCommand};
-use skel_report::Format;
+use skel_model::{Figure, JointId};
+use skel_report::{Format, SourceMap};
+use skel_sim::motor::roles::{self, Roles};
+use skel_sim::motor::ParamDefault;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -14,9 +17,11 @@ pub struct WalkCommand {
     pub figure: PathBuf,
     pub coords: Option<PathBuf>,
     pub output: PathBuf,
-    /// `walk` (a biped) or `tripod` (six legs); `None` picks `tripod` when the figure's name
-    /// or path has `dragon` in it (the bundled six-legged figure), `walk` for any other.
+    /// `walk` (a biped) or `tripod` (six legs); `None` picks it from the number of legs
+    /// found in the figure's structure (`skel_sim::motor::roles`), never from its name.
     pub program: Option<String>,
+    /// Print the roles found (legs, feet, pelvis, arms) instead of walking.
+    pub roles: bool,
     pub steps: u32,
     pub stride: Option<f64>,
     pub cadence: Option<f64>,
@@ -58,7 +63,13 @@ pub fn script(command: &WalkCommand, program: &str) -> String {
     s
 }
 
-pub fn run(command: &WalkCommand, err: &mut dyn Write) -> i32 {
+pub fn run(command: &WalkCommand, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
+    if command.roles {
+        return match find_program(command, Some(out), err) {
+            Ok(_) => crate::exit::OK,
+            Err(code) => code,
+        };
+    }
     let inputs = crate::files::figure_files(&command.figure, command.coords.as_deref());
     let mut outputs = vec![Role::new("-o", &command.output)];
     if let Some(player) = &command.player {
@@ -86,14 +97,10 @@ pub fn run(command: &WalkCommand, err: &mut dyn Write) -> i32 {
             return crate::exit::USAGE_OR_IO;
         }
     }
-    let program = command.program.clone().unwrap_or_else(|| {
-        let name = command.figure.to_string_lossy();
-        if name.contains("dragon") {
-            "tripod".to_string()
-        } else {
-            "walk".to_string()
-        }
-    });
+    let program = match find_program(command, None, err) {
+        Ok(p) => p,
+        Err(code) => return code,
+    };
     let text = script(command, &program);
     let run = RunCommand {
         figure: command.figure.clone(),
@@ -144,4 +151,175 @@ pub fn run(command: &WalkCommand, err: &mut dyn Write) -> i32 {
         return crate::play::run(&play, &mut out, err);
     }
     0
+}
+
+/// The program to walk the figure with: `--program`, or the one its legs call for. Either
+/// way the roles it needs must be there, so that a figure without them is refused with a
+/// diagnostic in its own files (not in the generated script). With `table`, the roles
+/// found are printed there too. A figure that does not load is left to `skelsim run`'s
+/// reporting (`Ok` with the program asked for, or `walk`), except with `table`.
+fn find_program(
+    command: &WalkCommand,
+    table: Option<&mut dyn Write>,
+    err: &mut dyn Write,
+) -> Result<String, i32> {
+    let asked = command.program.clone();
+    let mut map = SourceMap::new();
+    let loaded = crate::sim::load_figure(&mut map, &command.figure, command.coords.as_deref());
+    let loaded = match loaded {
+        Ok(l) if !l.checked.has_errors() => l,
+        Ok(l) if table.is_some() => {
+            let text = skel_report::render(&l.checked.diagnostics, &map, command.message_format);
+            let _ = write!(err, "{text}");
+            let _ = writeln!(
+                err,
+                "error: `{}` has errors: no roles were looked for",
+                l.name
+            );
+            return Err(crate::exit::PROBLEMS);
+        }
+        Err(message) if table.is_some() => {
+            let _ = writeln!(err, "error: {message}");
+            return Err(crate::exit::USAGE_OR_IO);
+        }
+        _ => return Ok(asked.unwrap_or_else(|| "walk".to_string())),
+    };
+    let figure = &loaded.checked.figure;
+    let found = roles::find(figure);
+    if let Some(out) = table {
+        let _ = out.write_all(roles_table(&loaded.name, figure, &found).as_bytes());
+    }
+    let report = |refusal: Box<skel_diagnostics::Diagnostic>, err: &mut dyn Write| {
+        let text = skel_report::render(&[*refusal], &map, command.message_format);
+        let _ = write!(err, "{text}");
+        let _ = writeln!(
+            err,
+            "error: `{}` cannot be walked: nothing was run",
+            loaded.name
+        );
+        crate::exit::PROBLEMS
+    };
+    let program = match asked {
+        Some(p) => p,
+        None => found
+            .program(figure)
+            .map_err(|r| report(r, err))?
+            .to_string(),
+    };
+    // Every role the program's defaults find, so that their refusal points at the figure.
+    // An unknown program is the script checker's to refuse (E0407).
+    for param in skel_sim::motor::find(&program).map_or(&[][..], |spec| spec.params) {
+        if let ParamDefault::Roles(find) = param.default {
+            find(figure).map_err(|r| report(r, err))?;
+        }
+    }
+    Ok(program)
+}
+
+/// The roles found, as `skelsim walk --roles` prints them: one line per leg, the pelvis,
+/// one line per arm.
+pub fn roles_table(name: &str, figure: &Figure, found: &Roles) -> String {
+    let joint = |j: Option<JointId>| j.map_or("-".to_string(), |j| figure.name(j).to_string());
+    let gait = match found.program(figure) {
+        Ok(program) => format!("`{program}`"),
+        Err(_) => "no gait".to_string(),
+    };
+    let mut text = format!(
+        "`{name}`: {}: {gait} (the ground: y = {}, the lowest joint `{}`)\n",
+        skel_diagnostics::count(found.legs.len() as u64, "leg"),
+        skel_diagnostics::number(found.ground),
+        joint(found.lowest)
+    );
+    if !found.legs.is_empty() {
+        text.push_str(&columns(&leg_rows(figure, found)));
+    }
+    for n in &found.not_legs {
+        text.push_str(&format!(
+            "not a leg: `{}` to `{}`: {}\n",
+            figure.name(n.top),
+            figure.name(n.end),
+            n.why
+        ));
+    }
+    let unused = if found.pelvis.is_some() && gait == "`tripod`" {
+        " (the tripod turns no pelvis)"
+    } else {
+        ""
+    };
+    text.push_str(&format!("pelvis: {}{unused}\n", joint(found.pelvis)));
+    if found.arms.is_empty() {
+        text.push_str("arms: -\n");
+        return text;
+    }
+    let mut rows = vec![["arm", "side", "shoulder", "elbow"]
+        .map(String::from)
+        .to_vec()];
+    for (i, a) in found.arms.iter().enumerate() {
+        rows.push(vec![
+            (i + 1).to_string(),
+            a.side.word().to_string(),
+            joint(Some(a.shoulder)),
+            joint(Some(a.elbow)),
+        ]);
+    }
+    text.push_str(&columns(&rows));
+    text
+}
+
+/// One row per leg: side, place front to back, its joints, and for a hexapod its tripod
+/// (A: left front, right middle, left hind; B: the others).
+fn leg_rows(figure: &Figure, found: &Roles) -> Vec<Vec<String>> {
+    let joint = |j: Option<JointId>| j.map_or("-".to_string(), |j| figure.name(j).to_string());
+    let tripods = found.tripods(figure).is_ok();
+    let mut head = [
+        "leg", "side", "place", "hip", "knee", "ankle", "ball", "toe", "heel",
+    ]
+    .map(String::from)
+    .to_vec();
+    if tripods {
+        head.push("tripod".to_string());
+    }
+    let per_side = found.per_side();
+    let mut rows = vec![head];
+    for (i, l) in found.legs.iter().enumerate() {
+        let place = l.place(per_side);
+        let place = place.split_once(' ').map_or("-", |(_, p)| p);
+        let mut row = vec![
+            (i + 1).to_string(),
+            l.side.word().to_string(),
+            place.to_string(),
+        ];
+        row.extend([l.leg.hip, l.leg.knee, l.leg.ankle].map(|j| joint(Some(j))));
+        row.extend([l.leg.ball, l.leg.toe, l.leg.heel].map(joint));
+        if tripods {
+            row.push(["A", "B"][l.leg.group].to_string());
+        }
+        rows.push(row);
+    }
+    rows
+}
+
+/// Rows of cells as left-aligned columns two spaces apart.
+fn columns(rows: &[Vec<String>]) -> String {
+    let cols = rows.iter().map(Vec::len).max().unwrap_or(0);
+    let width: Vec<usize> = (0..cols)
+        .map(|c| {
+            rows.iter()
+                .filter_map(|r| r.get(c))
+                .map(|s| s.chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let mut text = String::new();
+    for row in rows {
+        let cells: Vec<String> = row
+            .iter()
+            .enumerate()
+            .map(|(c, s)| format!("{s:<w$}", w = width[c]))
+            .collect();
+        text.push_str(cells.join("  ").trim_end());
+        text.push('\n');
+    }
+    text
 }

@@ -199,9 +199,15 @@ enum Command {
         /// The figure's coordinate file, if not the .coords beside it.
         #[arg(long, value_name = "FILE")]
         coords: Option<PathBuf>,
-        /// `walk` (two legs) or `tripod` (six); by default `tripod` for the dragon.
+        /// `walk` (two legs) or `tripod` (six); by default the one for the number of legs
+        /// found in the figure's structure (see --roles).
         #[arg(long, value_name = "PROGRAM")]
         program: Option<String>,
+        /// Print the legs (side, hip, knee, ankle, ball, toe, heel), the pelvis and the arms
+        /// found in the figure's tree and coordinates, and exit without walking (1 with the
+        /// diagnostic when they are not a figure skelsim can walk).
+        #[arg(long)]
+        roles: bool,
         /// How many steps.
         #[arg(long, default_value_t = 8)]
         steps: u32,
@@ -658,6 +664,7 @@ fn main() {
             output,
             coords,
             program,
+            roles,
             steps,
             stride,
             cadence,
@@ -675,6 +682,7 @@ fn main() {
                 coords,
                 output,
                 program,
+                roles,
                 steps,
                 stride,
                 cadence,
@@ -691,7 +699,11 @@ fn main() {
                     colour(ColorChoice::Auto, std::io::stderr().is_terminal()),
                 ),
             };
-            skel::walk::run(&command, &mut std::io::stderr().lock())
+            skel::walk::run(
+                &command,
+                &mut std::io::stdout().lock(),
+                &mut std::io::stderr().lock(),
+            )
         }
         Command::Import {
             input,

@@ -99,6 +99,7 @@ codes! {
     NestedTooDeeply = "E0410", "nested-too-deeply", Error, "Blocks in a movement script nested more than 64 deep.";
     NotAllowedTogether = "E0411", "not-allowed-together", Error, "A statement inside a `together` block that is not a bend or a pivot.";
     NoFigureForScript = "W0412", "no-figure-for-script", Warning, "The language server found no figure for a movement script (no `NAME.skel` beside `NAME-anything.moves`, no bundled `NAME`): only its syntax is checked.";
+    RolesNotFound = "E0413", "roles-not-found", Error, "A motor program cannot find the legs it needs from the figure's tree and coordinates (two for `walk`, six for `tripod`; docs/walking.md), and the call names none.";
     RequestShortened = "W0501", "request-shortened", Warning, "A request shortened to the largest angle that keeps every joint within its constraints.";
     PivotsOffAxis = "E0502", "pivots-off-axis", Error, "Pivot joints that do not all lie on the axis of rotation.";
     PivotDetaches = "E0503", "pivot-detaches", Error, "A local pivot that would pull a joint away from its parent, stretching a segment.";

@@ -6,7 +6,7 @@
 //! make more frames than the limit. A program is built from the statements that check clean;
 //! callers run it only when there are no errors.
 
-use crate::motor::{self, Arg, Call, ParamKind};
+use crate::motor::{self, Arg, Call, Param, ParamKind, Spec};
 use crate::processor::Request;
 use skel_diagnostics::{Code, Diagnostic, Diagnostics, Label, Span};
 use skel_model::suggest::Suggester;
@@ -665,27 +665,21 @@ impl<'a> Checker<'a> {
         };
         // Defaults, and parameters that have none.
         let mut args = Vec::with_capacity(values.len());
+        let mut refusals: Vec<String> = Vec::new();
         for ((param, value), given) in spec.params.iter().zip(values).zip(given) {
-            match value.or_else(|| param.default_value(self.figure)) {
-                Some(v) => args.push(v),
-                None if unknown || given => ok = false,
-                None => {
+            let value = match value {
+                Some(v) => Ok(Some(v)),
+                None => param.default_value(self.figure),
+            };
+            match value {
+                Ok(Some(v)) => args.push(v),
+                Ok(None) if unknown || given => ok = false,
+                Ok(None) => {
                     ok = false;
-                    let message = match param.kind {
-                        ParamKind::Joints(_) => format!(
-                            "`{}` needs `{}`: the figure has no joints named {}",
-                            spec.name,
-                            param.name,
-                            param.default_names().join(" and ")
-                        ),
-                        ParamKind::Number { .. } => {
-                            format!("`{}` needs its parameter `{}`", spec.name, param.name)
-                        }
-                    };
                     self.diagnostics.push(
                         Diagnostic::new(
                             Code::InvalidParameter,
-                            message,
+                            format!("`{}` needs its parameter `{}`", spec.name, param.name),
                             Label::new(stmt.head, format!("missing `{}`", param.name)),
                         )
                         .with_help(format!(
@@ -694,6 +688,15 @@ impl<'a> Checker<'a> {
                             spec.usage()
                         )),
                     );
+                }
+                Err(_) if unknown || given => ok = false,
+                // Several parameters of one role (`left`, `right`) share one refusal.
+                Err(refusal) if refusals.contains(&refusal.message) => ok = false,
+                Err(refusal) => {
+                    ok = false;
+                    refusals.push(refusal.message.clone());
+                    self.diagnostics
+                        .push(refusal_at_call(*refusal, stmt.head, spec, param));
                 }
             }
         }
@@ -732,4 +735,25 @@ impl<'a> Checker<'a> {
             span: stmt.span,
         })
     }
+}
+
+/// A role finder's refusal (which points into the figure's files) as the call's diagnostic:
+/// the call is the primary label, so that an editor shows it in the script, and the
+/// figure's places follow as secondary labels.
+fn refusal_at_call(refusal: Diagnostic, head: Span, spec: &Spec, param: &Param) -> Diagnostic {
+    let mut d = Diagnostic::new(
+        refusal.code,
+        refusal.message,
+        Label::new(
+            head,
+            format!("`{}` finds no `{}` in this figure", spec.name, param.name),
+        ),
+    )
+    .with_secondary(refusal.primary.span, refusal.primary.message);
+    for label in refusal.secondary {
+        d = d.with_secondary(label.span, label.message);
+    }
+    d.help = refusal.help;
+    d.notes = refusal.notes;
+    d
 }

@@ -1,8 +1,9 @@
 //! `kneebend`, the paper's worked example of support by global pivots.
 
+use super::roles::LegRoles;
 use super::{Call, MotorRun, Param, ParamDefault, ParamKind, Spec};
 use crate::processor::{Limit, Processor, Refusal, Request};
-use skel_diagnostics::number;
+use skel_diagnostics::{number, Diagnostic};
 use skel_model::{AngleRange, Axis, Figure, JointId};
 
 /// The paper's worked example: "the body is pivoted forward about the ankles, backward at
@@ -27,20 +28,20 @@ pub static KNEEBEND: Spec = Spec {
         Param {
             name: "ankles",
             kind: ParamKind::Joints(2),
-            default: ParamDefault::Joints(&["l_ankle", "r_ankle"]),
-            help: "the two ankles",
+            default: ParamDefault::Roles(ankles),
+            help: "the two ankles, left then right (default: a biped's, found from the figure's structure)",
         },
         Param {
             name: "knees",
             kind: ParamKind::Joints(2),
-            default: ParamDefault::Joints(&["l_knee", "r_knee"]),
-            help: "the two knees",
+            default: ParamDefault::Roles(knees),
+            help: "the two knees, left then right (default: a biped's, found from the figure's structure)",
         },
         Param {
             name: "hips",
             kind: ParamKind::Joints(2),
-            default: ParamDefault::Joints(&["l_hip", "r_hip"]),
-            help: "the two hips",
+            default: ParamDefault::Roles(hips),
+            help: "the two hips, left then right (default: a biped's, found from the figure's structure)",
         },
     ],
     validate: validate_kneebend,
@@ -48,6 +49,27 @@ pub static KNEEBEND: Spec = Spec {
     frames: None,
     fewest_frames: None,
 };
+
+/// One joint of each of a biped's legs, left then right, found from the structure.
+fn biped_joints(
+    figure: &Figure,
+    joint: fn(&LegRoles) -> JointId,
+) -> Result<Vec<JointId>, Box<Diagnostic>> {
+    let roles = super::roles::find(figure);
+    Ok(roles.walk_legs(figure, "kneebend")?.map(joint).to_vec())
+}
+
+fn ankles(figure: &Figure) -> Result<Vec<JointId>, Box<Diagnostic>> {
+    biped_joints(figure, |l| l.leg.ankle)
+}
+
+fn knees(figure: &Figure) -> Result<Vec<JointId>, Box<Diagnostic>> {
+    biped_joints(figure, |l| l.leg.knee)
+}
+
+fn hips(figure: &Figure) -> Result<Vec<JointId>, Box<Diagnostic>> {
+    biped_joints(figure, |l| l.leg.hip)
+}
 
 /// The axis of a knee bend: the sagittal one, about which the knees flex.
 const KNEEBEND_AXIS: Axis = Axis::X;

@@ -10,9 +10,11 @@
 //! [`PROGRAMS`]; scripts can call it at once.
 
 pub mod kneebend;
+pub mod roles;
 pub mod walk;
 
 use crate::processor::{Limit, Processor, Refusal, Request};
+use skel_diagnostics::Diagnostic;
 use skel_model::{Figure, JointId};
 
 /// What a parameter takes.
@@ -24,16 +26,21 @@ pub enum ParamKind {
     Joints(usize),
 }
 
+/// Joints a program finds in a figure by their roles ([`roles`]), or the diagnostic that
+/// says what was found instead, pointing into the figure's files. An empty list is a role
+/// the figure may lack (the arms: the walk then swings none).
+pub type RoleDefault = fn(&Figure) -> Result<Vec<JointId>, Box<Diagnostic>>;
+
 /// A parameter's value when a call leaves it out.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub enum ParamDefault {
     Required,
     Number(f64),
-    /// Joints of these names, if the figure has them.
-    Joints(&'static [&'static str]),
+    /// Joints found from the figure's structure and coordinates, never from their names.
+    Roles(RoleDefault),
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub struct Param {
     pub name: &'static str,
     pub kind: ParamKind,
@@ -42,22 +49,13 @@ pub struct Param {
 }
 
 impl Param {
-    pub fn default_value(&self, figure: &Figure) -> Option<Arg> {
+    /// The value a call that leaves the parameter out gets: `Ok(None)` when it is required,
+    /// `Err` when the figure has no joints for its role.
+    pub fn default_value(&self, figure: &Figure) -> Result<Option<Arg>, Box<Diagnostic>> {
         match self.default {
-            ParamDefault::Required => None,
-            ParamDefault::Number(v) => Some(Arg::Number(v)),
-            ParamDefault::Joints(names) => names
-                .iter()
-                .map(|n| figure.joint(n))
-                .collect::<Option<Vec<_>>>()
-                .map(Arg::Joints),
-        }
-    }
-
-    pub fn default_names(&self) -> &'static [&'static str] {
-        match self.default {
-            ParamDefault::Joints(names) => names,
-            _ => &[],
+            ParamDefault::Required => Ok(None),
+            ParamDefault::Number(v) => Ok(Some(Arg::Number(v))),
+            ParamDefault::Roles(find) => find(figure).map(|j| Some(Arg::Joints(j))),
         }
     }
 }

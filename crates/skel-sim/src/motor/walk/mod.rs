@@ -40,9 +40,10 @@ mod plan;
 pub use drive::Walk;
 pub use plan::Plan;
 
-use crate::motor::{Call, MotorRun, Param, ParamDefault, ParamKind, Spec};
+use crate::motor::{roles, Call, MotorRun, Param, ParamDefault, ParamKind, Spec};
 use crate::processor::Processor;
 use plan::{MAX_STEPS, MAX_TURN};
+use skel_diagnostics::Diagnostic;
 use skel_model::{Axis, Figure, JointId};
 
 /// One leg's joints. `ball`, `toe` and `heel` are optional: a foot without them (the
@@ -84,22 +85,50 @@ pub struct Gait {
     pub target: Option<(f64, f64)>,
 }
 
-const HUMAN_LEFT: &[&str] = &[
-    "l_hip",
-    "l_knee",
-    "l_ankle",
-    "l_balloffoot",
-    "l_toe",
-    "l_heel",
-];
-const HUMAN_RIGHT: &[&str] = &[
-    "r_hip",
-    "r_knee",
-    "r_ankle",
-    "r_balloffoot",
-    "r_toe",
-    "r_heel",
-];
+/// The left (0) or right (1) leg of a biped, found from the structure: hip knee ankle
+/// ball toe heel.
+fn biped_leg(figure: &Figure, side: usize) -> Result<Vec<JointId>, Box<Diagnostic>> {
+    let roles = roles::find(figure);
+    let found = roles.walk_legs(figure, "walk")?[side];
+    let leg = &found.leg;
+    match (leg.ball, leg.toe, leg.heel) {
+        (Some(ball), Some(toe), Some(heel)) => {
+            Ok(vec![leg.hip, leg.knee, leg.ankle, ball, toe, heel])
+        }
+        _ => Err(roles.refusal(
+            figure,
+            format!(
+                "`walk` rolls each foot over its heel, ball and toe: the {} foot below `{}` has {}",
+                found.side.word(),
+                figure.name(leg.ankle),
+                roles::missing_foot_points(leg)
+            ),
+        )),
+    }
+}
+
+fn left_leg(figure: &Figure) -> Result<Vec<JointId>, Box<Diagnostic>> {
+    biped_leg(figure, 0)
+}
+
+fn right_leg(figure: &Figure) -> Result<Vec<JointId>, Box<Diagnostic>> {
+    biped_leg(figure, 1)
+}
+
+/// The pelvis found from the structure; none (no rotation or list) when the legs hang from
+/// the top node itself.
+fn pelvis(figure: &Figure) -> Result<Vec<JointId>, Box<Diagnostic>> {
+    Ok(roles::find(figure).pelvis.into_iter().collect())
+}
+
+/// Shoulder and elbow, left then right; none (no arm swing) without an arm on each side.
+fn arms(figure: &Figure) -> Result<Vec<JointId>, Box<Diagnostic>> {
+    let roles = roles::find(figure);
+    Ok(roles
+        .arm_pair()
+        .map(|[l, r]| vec![l.shoulder, l.elbow, r.shoulder, r.elbow])
+        .unwrap_or_default())
+}
 
 /// `walk`: a biped, the paper's straight-ahead gait.
 pub static WALK: Spec = Spec {
@@ -114,10 +143,10 @@ pub static WALK: Spec = Spec {
         Param { name: "turn", kind: ParamKind::Number { min: -MAX_TURN, max: MAX_TURN }, default: ParamDefault::Number(0.0), help: "degrees to turn each step, + to the left (0: straight ahead)" },
         Param { name: "to_x", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: ParamDefault::Number(0.0), help: "a target to walk to along an arc: how far to the left of the start (figure units; with to_z, sets steps, stride and turn)" },
         Param { name: "to_z", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: ParamDefault::Number(0.0), help: "a target to walk to along an arc: how far ahead of the start (figure units; to_x 0 to_z 0: no target)" },
-        Param { name: "left", kind: ParamKind::Joints(6), default: ParamDefault::Joints(HUMAN_LEFT), help: "the left leg: hip knee ankle ball toe heel" },
-        Param { name: "right", kind: ParamKind::Joints(6), default: ParamDefault::Joints(HUMAN_RIGHT), help: "the right leg: hip knee ankle ball toe heel" },
-        Param { name: "pelvis", kind: ParamKind::Joints(1), default: ParamDefault::Joints(&["pelvis"]), help: "the pelvis (rotation and list)" },
-        Param { name: "arms", kind: ParamKind::Joints(4), default: ParamDefault::Joints(&["l_shoulder", "l_elbow", "r_shoulder", "r_elbow"]), help: "shoulder and elbow, left then right" },
+        Param { name: "left", kind: ParamKind::Joints(6), default: ParamDefault::Roles(left_leg), help: "the left leg: hip knee ankle ball toe heel (default: found from the figure's tree and coordinates, as `skelsim walk --roles` shows)" },
+        Param { name: "right", kind: ParamKind::Joints(6), default: ParamDefault::Roles(right_leg), help: "the right leg: hip knee ankle ball toe heel (default: found, as `left`)" },
+        Param { name: "pelvis", kind: ParamKind::Joints(1), default: ParamDefault::Roles(pelvis), help: "the pelvis (rotation and list; default: the legs' nearest common ancestor below the top node, if any)" },
+        Param { name: "arms", kind: ParamKind::Joints(4), default: ParamDefault::Roles(arms), help: "shoulder and elbow, left then right (default: found from the structure; none, no arm swing, without one on each side)" },
     ],
     validate,
     start,
@@ -125,26 +154,17 @@ pub static WALK: Spec = Spec {
     fewest_frames: Some(fewest_frames),
 };
 
-const DRAGON_LEGS: &[&str] = &[
-    "l_fshoulder",
-    "l_felbow",
-    "l_fwrist",
-    "r_mshoulder",
-    "r_melbow",
-    "r_mwrist",
-    "l_hip",
-    "l_hknee",
-    "l_hankle",
-    "r_fshoulder",
-    "r_felbow",
-    "r_fwrist",
-    "l_mshoulder",
-    "l_melbow",
-    "l_mwrist",
-    "r_hip",
-    "r_hknee",
-    "r_hankle",
-];
+/// Six legs found from the structure, hip knee ankle each: left front, right middle, left
+/// hind (the first tripod), then right front, left middle, right hind.
+fn tripod_legs(figure: &Figure) -> Result<Vec<JointId>, Box<Diagnostic>> {
+    let roles = roles::find(figure);
+    let tripods = roles.tripods(figure)?;
+    Ok(tripods
+        .iter()
+        .flatten()
+        .flat_map(|l| [l.leg.hip, l.leg.knee, l.leg.ankle])
+        .collect())
+}
 
 /// `tripod`: six legs in two tripods (the first three legs, then the other three).
 pub static TRIPOD: Spec = Spec {
@@ -156,7 +176,7 @@ pub static TRIPOD: Spec = Spec {
         Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: ParamDefault::Number(0.0), help: "step length (0: 0.76 × the leg length, or the longest below it that the ankles' ranges allow)" },
         Param { name: "cadence", kind: ParamKind::Number { min: 0.0, max: 400.0 }, default: ParamDefault::Number(0.0), help: "steps per minute (0: from the stride)" },
         Param { name: "fps", kind: ParamKind::Number { min: 1.0, max: 1000.0 }, default: ParamDefault::Number(30.0), help: "frames per second" },
-        Param { name: "legs", kind: ParamKind::Joints(18), default: ParamDefault::Joints(DRAGON_LEGS), help: "six legs, hip knee ankle each: the first tripod, then the second" },
+        Param { name: "legs", kind: ParamKind::Joints(18), default: ParamDefault::Roles(tripod_legs), help: "six legs, hip knee ankle each: the first tripod, then the second (default: found from the figure's tree and coordinates: left front, right middle, left hind, then the others)" },
     ],
     validate,
     start,
@@ -197,9 +217,11 @@ pub fn gait_of(call: &Call) -> Gait {
                 group,
             });
         }
-        gait.pelvis = Some(call.arg("pelvis").joints()[0]);
-        let a = call.arg("arms").joints();
-        gait.arms = Some([(a[0], a[1]), (a[2], a[3])]);
+        // Found from the structure, the pelvis and the arms may be absent (empty).
+        gait.pelvis = call.arg("pelvis").joints().first().copied();
+        if let [ls, le, rs, re] = call.arg("arms").joints()[..] {
+            gait.arms = Some([(ls, le), (rs, re)]);
+        }
     } else {
         let j = call.arg("legs").joints();
         for (i, leg) in j.chunks(3).enumerate() {
