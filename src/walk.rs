@@ -186,10 +186,12 @@ fn find_program(
     };
     let figure = &loaded.checked.figure;
     let found = roles::find(figure);
+    let verdict = program_for(figure, &found, asked);
     if let Some(out) = table {
-        let _ = out.write_all(roles_table(&loaded.name, figure, &found).as_bytes());
+        let gait = verdict.as_ref().ok().map(String::as_str);
+        let _ = out.write_all(roles_table(&loaded.name, figure, &found, gait).as_bytes());
     }
-    let report = |refusal: Box<skel_diagnostics::Diagnostic>, err: &mut dyn Write| {
+    verdict.map_err(|refusal| {
         let text = skel_report::render(&[*refusal], &map, command.message_format);
         let _ = write!(err, "{text}");
         let _ = writeln!(
@@ -198,32 +200,34 @@ fn find_program(
             loaded.name
         );
         crate::exit::PROBLEMS
-    };
+    })
+}
+
+/// The program asked for, or the one for the number of legs found; refused unless every
+/// role its defaults need is found (so that the refusal points at the figure). An unknown
+/// program is the script checker's to refuse (E0407).
+fn program_for(
+    figure: &Figure,
+    found: &Roles,
+    asked: Option<String>,
+) -> Result<String, Box<skel_diagnostics::Diagnostic>> {
     let program = match asked {
         Some(p) => p,
-        None => found
-            .program(figure)
-            .map_err(|r| report(r, err))?
-            .to_string(),
+        None => found.program(figure)?.to_string(),
     };
-    // Every role the program's defaults find, so that their refusal points at the figure.
-    // An unknown program is the script checker's to refuse (E0407).
     for param in skel_sim::motor::find(&program).map_or(&[][..], |spec| spec.params) {
         if let ParamDefault::Roles(find) = param.default {
-            find(figure).map_err(|r| report(r, err))?;
+            find(figure)?;
         }
     }
     Ok(program)
 }
 
-/// The roles found, as `skelsim walk --roles` prints them: one line per leg, the pelvis,
-/// one line per arm.
-pub fn roles_table(name: &str, figure: &Figure, found: &Roles) -> String {
+/// The roles found, as `skelsim walk --roles` prints them: the program that walks them (if
+/// one does), one line per leg, the pelvis, one line per arm.
+pub fn roles_table(name: &str, figure: &Figure, found: &Roles, program: Option<&str>) -> String {
     let joint = |j: Option<JointId>| j.map_or("-".to_string(), |j| figure.name(j).to_string());
-    let gait = match found.program(figure) {
-        Ok(program) => format!("`{program}`"),
-        Err(_) => "no gait".to_string(),
-    };
+    let gait = program.map_or("cannot walk".to_string(), |p| format!("`{p}`"));
     let mut text = format!(
         "`{name}`: {}: {gait} (the ground: y = {}, the lowest joint `{}`)\n",
         skel_diagnostics::count(found.legs.len() as u64, "leg"),

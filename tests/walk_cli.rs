@@ -359,3 +359,40 @@ fn a_figure_without_two_or_six_legs_is_refused_in_its_own_files() {
         "{stderr}"
     );
 }
+
+/// An imported motion-capture figure (CMU subject 11, a figure we did not write): its legs,
+/// sides (from the hips: `lhipjoint` and `rhipjoint` both start at the root) and arms are
+/// found, and the walk is refused for the one thing it lacks, a heel (issue 15, item 2).
+#[test]
+fn an_imported_cmu_figure_s_roles_are_found_and_its_missing_heel_named() {
+    let dir = tempfile::tempdir().unwrap();
+    skelsim()
+        .arg("import")
+        .arg(Path::new(ROOT).join("tests/data/mocap/11.asf"))
+        .arg("-o")
+        .arg(dir.path())
+        .assert()
+        .success();
+    let output = skelsim()
+        .arg("walk")
+        .arg(dir.path().join("11.skel"))
+        .arg("--roles")
+        .output()
+        .unwrap();
+    let stderr = stderr_of(&output);
+    let table = String::from_utf8(output.stdout).unwrap();
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    for line in [
+        "2 legs: cannot walk",
+        "1    left   -      lfemur  ltibia  lfoot  ltoes  ltoes_end  -",
+        "2    right  -      rfemur  rtibia  rfoot  rtoes  rtoes_end  -",
+        "1    left   lhumerus  lradius",
+        "2    right  rhumerus  rradius",
+    ] {
+        assert!(table.contains(line), "{line:?} in\n{table}");
+    }
+    assert!(
+        stderr.contains("the left foot below `lfoot` has no heel"),
+        "{stderr}"
+    );
+}

@@ -17,8 +17,8 @@
 //!   behind the ankle. A foot whose contacts in front split into several branches (the
 //!   dragon's claws) stands flat: no ball, toe or heel.
 //! - **Sides and order** come from the coordinates (skel's +x is the figure's left, +z its
-//!   front; docs/figures.md): left of the legs' mean x is left, and each side's legs are
-//!   ranked front to back by their tops' z.
+//!   front; docs/figures.md): a hip left of the hips' mean x is on the left, and each
+//!   side's legs are ranked front to back by their hips' z.
 //! - The **pelvis** is the legs' nearest common ancestor, unless that is the top node.
 //! - An **arm** hangs from the trunk with no contacts and starts where a chain first stands
 //!   clearly off the centre line (more than [`ARM_OFFSET_SHARE`] of the hips' mean offset:
@@ -355,8 +355,10 @@ fn path_down(figure: &Figure, from: JointId, to: JointId) -> Vec<JointId> {
     path
 }
 
-/// Sets each leg's side (against the legs' mean x, or the top node's for one leg) and its rank on its side (front to
-/// back), orders them left before right and front to back, and returns the centre's x.
+/// Sets each leg's side (its hip's x against the hips' mean, or the top node's for one
+/// leg) and its rank on its side (front to back), orders them left before right and front
+/// to back, and returns the centre's x. The hips, not the chains' tops: motion capture's
+/// `lhipjoint` and `rhipjoint` both start at the root.
 fn assign_sides(figure: &Figure, legs: &mut [LegRoles]) -> f64 {
     let p = |j: JointId| figure.positions[j as usize];
     if legs.is_empty() {
@@ -365,10 +367,10 @@ fn assign_sides(figure: &Figure, legs: &mut [LegRoles]) -> f64 {
     // One leg has no other to be beside: its side is against the top node's x.
     let centre = match legs {
         [_] => p(0)[0],
-        _ => legs.iter().map(|l| p(l.top)[0]).sum::<f64>() / legs.len() as f64,
+        _ => legs.iter().map(|l| p(l.leg.hip)[0]).sum::<f64>() / legs.len() as f64,
     };
     for leg in legs.iter_mut() {
-        leg.side = if p(leg.top)[0] >= centre {
+        leg.side = if p(leg.leg.hip)[0] >= centre {
             Side::Left
         } else {
             Side::Right
@@ -378,7 +380,7 @@ fn assign_sides(figure: &Figure, legs: &mut [LegRoles]) -> f64 {
     legs.sort_by(|a, b| {
         (a.side == Side::Right)
             .cmp(&(b.side == Side::Right))
-            .then(p(b.top)[2].total_cmp(&p(a.top)[2]))
+            .then(p(b.leg.hip)[2].total_cmp(&p(a.leg.hip)[2]))
             .then(a.top.cmp(&b.top))
     });
     for side in [Side::Left, Side::Right] {
@@ -776,6 +778,27 @@ mod tests {
             (l.leg.ball, name(&f, l.leg.toe), l.leg.heel),
             (None, "toe", None)
         );
+    }
+
+    /// Motion capture's legs start with a rigid joint at the root (`lhipjoint`, `rhipjoint`
+    /// at the same place): the sides come from the hips below them.
+    #[test]
+    fn sides_come_from_the_hips_not_from_rigid_joints_above_them() {
+        let skel =
+            "lf: x -90 90; lt: x 0 135; la: x -20 50; rf: x -90 90; rt: x 0 135; ra: x -20 50;\n\
+                    begin body (rj rf rt ra rs) (lj lf lt la ls) end";
+        let coords = "body: 0 1 0; lj: 0 1 0; rj: 0 1 0;\n\
+                      lf: 0.1 0.9 0; lt: 0.1 0.5 0; la: 0.1 0.08 0; ls: 0.1 0 0.15;\n\
+                      rf: -0.1 0.9 0; rt: -0.1 0.5 0; ra: -0.1 0.08 0; rs: -0.1 0 0.15;";
+        let f = figure(skel, coords);
+        let roles = find(&f);
+        let legs: Vec<String> = roles.legs.iter().map(|l| leg_text(&f, l)).collect();
+        assert_eq!(
+            legs,
+            ["left 0: lf lt la - ls -", "right 0: rf rt ra - rs -"]
+        );
+        // They hang from the top node itself: no pelvis.
+        assert_eq!(roles.pelvis, None);
     }
 
     #[test]
