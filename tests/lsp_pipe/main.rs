@@ -9,3 +9,4 @@ mod formatting;
 mod lifecycle;
 mod line_endings;
 mod messages;
+mod scripts;

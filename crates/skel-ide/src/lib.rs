@@ -12,6 +12,7 @@ mod actions;
 mod complete;
 mod navigate;
 mod outline;
+mod run;
 mod script;
 mod tokens;
 
@@ -19,6 +20,7 @@ pub use actions::{code_actions, CodeAction};
 pub use complete::{completions, Completion, CompletionKind};
 pub use navigate::{definition, highlights, hover, prepare_rename, references, rename, Hover};
 pub use outline::{folding_ranges, selection_ranges, symbols, Fold, FoldKind, Symbol};
+pub use run::{run_script, Budget, ScriptRun, Stopped};
 pub use script::{
     figure_candidates, script_completions, script_definition, script_folding_ranges, script_hover,
     script_symbols, ScriptAnalysis, ScriptName, ScriptNameKind,

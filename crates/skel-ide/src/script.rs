@@ -51,6 +51,8 @@ pub struct ScriptAnalysis {
     pub figure_label: String,
     /// Every name of the script, sorted by place.
     pub names: Vec<ScriptName>,
+    /// What runs, when the script has a figure and no errors ([`crate::run_script`]).
+    pub program: Option<skel_sim::Program>,
 }
 
 impl ScriptAnalysis {
@@ -59,16 +61,20 @@ impl ScriptAnalysis {
     pub fn new(text: &str, figure: Option<Arc<Analysis>>, figure_label: &str) -> ScriptAnalysis {
         let parsed = skel_syntax::parse_moves(text, Side::Script.file_id());
         let mut diagnostics = parsed.diagnostics;
+        let mut program = None;
         if let Some(analysis) = &figure {
-            let (_, checked) = skel_sim::check_script(
+            let (checked_program, checked) = skel_sim::check_script(
                 &parsed.tree,
                 text,
                 &analysis.checked.figure,
                 skel_sim::ScriptOptions::default(),
             );
             diagnostics.extend(checked);
+            program = Some(checked_program);
         }
         skel_diagnostics::sort_diagnostics(&mut diagnostics);
+        let runnable = !diagnostics.iter().any(Diagnostic::is_error)
+            && figure.as_ref().is_some_and(|a| !a.checked.has_errors());
         let names = collect_names(&parsed.tree, text);
         ScriptAnalysis {
             text: text.to_string(),
@@ -77,6 +83,7 @@ impl ScriptAnalysis {
             figure,
             figure_label: figure_label.to_string(),
             names,
+            program: program.filter(|_| runnable),
         }
     }
 

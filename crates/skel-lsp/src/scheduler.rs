@@ -7,7 +7,9 @@
 //! Here: every change to a figure (or a script) bumps its generation and schedules a
 //! re-check. The re-check waits [`DEBOUNCE`] for typing to pause; it is dropped (cancelled)
 //! when the generation moved on meanwhile, before the analysis and again before publishing,
-//! so only the newest text's diagnostics reach the client, tagged with its version.
+//! so only the newest text's diagnostics reach the client, tagged with its version. A
+//! script's re-check also runs it (within the editor's budget), and the run itself stops
+//! as soon as the generation moves on.
 
 use crate::server::{compute, publish, script_snapshot, snapshot, Backend};
 use crate::state::{is_script, key_of, script_candidates, script_key, uri_of, Key, State};
@@ -110,7 +112,10 @@ impl Backend {
                 return;
             }
             let version = snap.script.version;
-            let diagnostics = match compute(move || snap.diagnostics()).await {
+            let run_state = state.clone();
+            let run_key = key.clone();
+            let superseded = move || current_generation(&run_state, &run_key) != generation;
+            let diagnostics = match compute(move || snap.checked_and_run(&superseded)).await {
                 Ok(d) => d,
                 Err(_) => return,
             };

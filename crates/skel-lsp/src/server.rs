@@ -110,6 +110,29 @@ impl ScriptSnapshot {
         }
         out
     }
+
+    /// [`Self::diagnostics`], and what running the script finds (W0501, E0502, E0503), as
+    /// `skelsim run --check` runs it, within the editor's budget (docs/lsp.md, "Scripts run as
+    /// you type"); `cancelled` stops the run when a newer change superseded it. A run the
+    /// budget cut short adds an information on the first line saying how far it got.
+    pub(crate) fn checked_and_run(&self, cancelled: &dyn Fn() -> bool) -> Vec<Diagnostic> {
+        let mut out = self.diagnostics();
+        let Some(run) = skel_ide::run_script(&self.analysis, skel_ide::Budget::EDITOR, cancelled)
+        else {
+            return out;
+        };
+        out.extend(convert::to_lsp(run.diagnostics.iter(), &self.sources()));
+        if let Some(message) = run.cut_short() {
+            out.push(Diagnostic {
+                range: Range::default(),
+                severity: Some(DiagnosticSeverity::INFORMATION),
+                source: Some("skel".to_string()),
+                message,
+                ..Default::default()
+            });
+        }
+        out
+    }
 }
 
 /// Runs `f` on the blocking pool; a panic becomes an internal-error response.

@@ -22,13 +22,15 @@ begin body
 end
 ";
 
+/// Clean when checked and when run (the server runs it too, so no pivot: this leg has no
+/// pivot that keeps every segment attached within its ranges).
 const CLEAN: &str = "/* a clean script */
 bend l_knee x 40 over 10
 repeat 2
   bend l_hip z 10
   bend l_hip z -10
 end
-pivot l_hip about l_ankle x 5
+bend l_ankle x 10 over 2
 ";
 
 const T: std::time::Duration = TIMEOUT;
@@ -122,7 +124,7 @@ async fn changing_the_skeleton_rechecks_the_open_script() {
     let got = s
         .wait_until(&script, T, |p| !p.diagnostics.is_empty())
         .await;
-    assert_eq!(codes(&got), ["E0402", "E0402", "E0402"]);
+    assert_eq!(codes(&got), ["E0402", "E0402"]);
 }
 
 fn labels(v: &Value) -> Vec<String> {
@@ -264,7 +266,7 @@ async fn document_symbols_are_the_statements() {
         [
             "bend l_knee x 40 over 10",
             "repeat 2",
-            "pivot l_hip about l_ankle x 5"
+            "bend l_ankle x 10 over 2"
         ]
     );
     assert_eq!(got[1]["children"].as_array().unwrap().len(), 2);

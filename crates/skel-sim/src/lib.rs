@@ -37,7 +37,7 @@ pub mod motor;
 pub mod run;
 pub mod script;
 
-pub use run::{run_program, FrameSink, RunOptions};
+pub use run::{run_program, run_program_partially, FrameSink, RunOptions};
 pub use script::{check_script, Op, Program, ScriptOptions};
 
 use skel_diagnostics::{Diagnostic, FileId};

@@ -34,6 +34,23 @@ pub fn run_program(
     sink: &mut dyn FrameSink,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<Vec<Diagnostic>, std::io::Error> {
+    match run_program_partially(program, sim, options, sink, progress) {
+        (diagnostics, None) => Ok(diagnostics),
+        (_, Some(error)) => Err(error),
+    }
+}
+
+/// [`run_program`] for a caller that stops a run on purpose (the editor's budget: its sink
+/// fails when the run is over budget or superseded): what the frames made before the sink
+/// failed found, and the sink's error if it failed. A request cut off mid-way has not been
+/// checked for shortening yet, so its W0501 is not among them.
+pub fn run_program_partially(
+    program: &Program,
+    sim: &mut Processor,
+    options: RunOptions,
+    sink: &mut dyn FrameSink,
+    progress: &mut dyn FnMut(u64, u64),
+) -> (Vec<Diagnostic>, Option<std::io::Error>) {
     let mut runner = Runner {
         sim,
         sink,
@@ -45,11 +62,14 @@ pub fn run_program(
         seen: HashMap::new(),
         omitted: Diagnostics::new(),
     };
-    if options.initial_frame {
-        runner.emit()?;
-    }
-    runner.ops(&program.ops)?;
-    Ok(runner.finish())
+    let mut ran = || {
+        if options.initial_frame {
+            runner.emit()?;
+        }
+        runner.ops(&program.ops)
+    };
+    let error = ran().err();
+    (runner.finish(), error)
 }
 
 struct Runner<'a> {
