@@ -22,8 +22,9 @@ pub use navigate::{definition, highlights, hover, prepare_rename, references, re
 pub use outline::{folding_ranges, selection_ranges, symbols, Fold, FoldKind, Symbol};
 pub use run::{run_script, Budget, ScriptRun, Stopped};
 pub use script::{
-    figure_candidates, script_completions, script_definition, script_folding_ranges, script_hover,
-    script_symbols, ScriptAnalysis, ScriptName, ScriptNameKind,
+    figure_candidates, joint_uses, script_completions, script_definition, script_folding_ranges,
+    script_highlights, script_hover, script_joint_at, script_symbols, ScriptAnalysis, ScriptName,
+    ScriptNameKind, SCRIPT_KEYWORDS,
 };
 pub use tokens::{semantic_tokens, TokenKind, TokenModifier, TOKEN_KINDS, TOKEN_MODIFIERS};
 

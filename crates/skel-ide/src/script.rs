@@ -130,6 +130,49 @@ pub fn figure_candidates(file_name: &str) -> Vec<String> {
     out
 }
 
+/// Where a script names the joint `joint` (a turning joint, a pivot, a motor program's joint
+/// argument), as byte ranges. Syntax alone decides what is a joint, so a figure's scripts are
+/// searched and renamed without checking each against the figure.
+pub fn joint_uses(text: &str, joint: &str) -> Vec<std::ops::Range<usize>> {
+    let parsed = skel_syntax::parse_moves(text, Side::Script.file_id());
+    collect_names(&parsed.tree, text)
+        .into_iter()
+        .filter(|n| n.kind == ScriptNameKind::Joint && text.get(n.start..n.end) == Some(joint))
+        .map(|n| n.start..n.end)
+        .collect()
+}
+
+/// Where the joint named under (or just before) `offset` in a script is named, if a joint is
+/// named there.
+pub fn script_joint_at(analysis: &ScriptAnalysis, offset: usize) -> Option<Place> {
+    let (_, n) = analysis.name_at(offset)?;
+    (n.kind == ScriptNameKind::Joint).then_some(Place {
+        side: Side::Script,
+        start: n.start,
+        end: n.end,
+    })
+}
+
+/// Every place the script names the joint under `offset` (the editor's highlights).
+pub fn script_highlights(analysis: &ScriptAnalysis, offset: usize) -> Vec<Place> {
+    let Some(at) = script_joint_at(analysis, offset) else {
+        return Vec::new();
+    };
+    joint_uses(&analysis.text, &analysis.text[at.start..at.end])
+        .into_iter()
+        .map(|r| Place {
+            side: Side::Script,
+            start: r.start,
+            end: r.end,
+        })
+        .collect()
+}
+
+/// Words a script reads as its own, so that no joint a script names can be renamed to one.
+pub const SCRIPT_KEYWORDS: &[&str] = &[
+    "bend", "pivot", "about", "over", "frame", "reset", "repeat", "together", "end",
+];
+
 fn collect_names(tree: &MovesTree, text: &str) -> Vec<ScriptName> {
     let mut out = Vec::new();
     for stmt in &tree.stmts {

@@ -689,15 +689,22 @@ impl LanguageServer for Backend {
         let snap = self.snapshot(&at.text_document.uri).await?;
         let side = side_of(&at.text_document.uri);
         let include = params.context.include_declaration;
+        let scripts = self.lock().scripts_of(&snap.key);
+        let encoding = snap.encoding;
         compute(move || {
             let offset = snap.sources().offset(side, at.position);
             let places = skel_ide::references(&snap.analysis, side, offset, include);
-            Some(
-                places
-                    .into_iter()
-                    .filter_map(|p| snap.sources().location(p))
-                    .collect(),
-            )
+            let mut out: Vec<Location> = places
+                .into_iter()
+                .filter_map(|p| snap.sources().location(p))
+                .collect();
+            if let Some(joint) = joint_named_at(&snap, side, offset) {
+                out.extend(
+                    script_edits(&scripts, &joint, "", encoding)
+                        .map(|(uri, e)| Location::new(uri, e.range)),
+                );
+            }
+            Some(out)
         })
         .await
     }
@@ -708,7 +715,21 @@ impl LanguageServer for Backend {
     ) -> Result<Option<Vec<DocumentHighlight>>> {
         let at = params.text_document_position_params;
         if is_script(&at.text_document.uri) {
-            return Ok(None);
+            let snap = self.script_snapshot(&at.text_document.uri).await?;
+            return compute(move || {
+                let offset = snap.offset(at.position);
+                let sources = snap.sources();
+                Some(
+                    skel_ide::script_highlights(&snap.analysis, offset)
+                        .into_iter()
+                        .map(|p| DocumentHighlight {
+                            range: sources.range(p),
+                            kind: Some(DocumentHighlightKind::READ),
+                        })
+                        .collect(),
+                )
+            })
+            .await;
         }
         let snap = self.snapshot(&at.text_document.uri).await?;
         let side = side_of(&at.text_document.uri);
@@ -736,7 +757,20 @@ impl LanguageServer for Backend {
         params: TextDocumentPositionParams,
     ) -> Result<Option<PrepareRenameResponse>> {
         if is_script(&params.text_document.uri) {
-            return Ok(None);
+            let snap = self.script_snapshot(&params.text_document.uri).await?;
+            return compute(move || {
+                let offset = snap.offset(params.position);
+                let place = skel_ide::script_joint_at(&snap.analysis, offset)
+                    .filter(|_| snap.figure.is_some())
+                    .filter(|_| !skel_ide::script_definition(&snap.analysis, offset).is_empty());
+                match place {
+                    Some(p) => Ok(Some(PrepareRenameResponse::Range(snap.sources().range(p)))),
+                    None => Err(invalid(
+                        "there is no joint of a figure with files here to rename".to_string(),
+                    )),
+                }
+            })
+            .await?;
         }
         let snap = self.snapshot(&params.text_document.uri).await?;
         let side = side_of(&params.text_document.uri);
@@ -753,17 +787,16 @@ impl LanguageServer for Backend {
     async fn rename(&self, params: RenameParams) -> Result<Option<WorkspaceEdit>> {
         let at = params.text_document_position;
         if is_script(&at.text_document.uri) {
-            return Err(invalid(
-                "rename a joint in its skeleton: scripts are not renamed with it yet".to_string(),
-            ));
+            return self.rename_from_script(at, params.new_name).await;
         }
         let snap = self.snapshot(&at.text_document.uri).await?;
         let side = side_of(&at.text_document.uri);
         let new_name = params.new_name;
+        let scripts = self.lock().scripts_of(&snap.key);
+        let encoding = snap.encoding;
         compute(move || {
             let offset = snap.sources().offset(side, at.position);
-            let edits = skel_ide::rename(&snap.analysis, side, offset, &new_name)?;
-            Ok(Some(workspace_edit(&snap, edits)))
+            rename_everywhere(&snap, side, offset, &new_name, &scripts, encoding).map(Some)
         })
         .await?
         .map_err(invalid)
@@ -1125,6 +1158,98 @@ fn format_options(uri: &Uri) -> Result<skel_fmt::FormatOptions> {
         code: ErrorCode::ServerError(-32803), // RequestFailed
         message: format!("skelfmt: {message}").into(),
         data: None,
+    })
+}
+
+impl Backend {
+    /// A rename started on a joint's name in a script: the joint is renamed where it is
+    /// declared, so everything a rename from the skeleton edits is edited.
+    async fn rename_from_script(
+        &self,
+        at: TextDocumentPositionParams,
+        new_name: String,
+    ) -> Result<Option<WorkspaceEdit>> {
+        let snap = self.script_snapshot(&at.text_document.uri).await?;
+        let Some(figure_key) = snap.figure.as_ref().map(|f| f.key.clone()) else {
+            return Err(invalid(
+                "this script moves a bundled figure (or none): there are no files to rename the joint in"
+                    .to_string(),
+            ));
+        };
+        let scripts = self.lock().scripts_of(&figure_key);
+        compute(move || {
+            let offset = snap.offset(at.position);
+            let figure = snap.figure.as_ref().expect("checked above");
+            let place = skel_ide::script_joint_at(&snap.analysis, offset)
+                .and_then(|_| skel_ide::script_definition(&snap.analysis, offset).pop())
+                .ok_or_else(|| "there is no joint of the figure here to rename".to_string())?;
+            rename_everywhere(
+                figure,
+                place.side,
+                place.start,
+                &new_name,
+                &scripts,
+                snap.encoding,
+            )
+            .map(Some)
+        })
+        .await?
+        .map_err(invalid)
+    }
+}
+
+/// Renames the joint under `offset` in a figure's file: in the skeleton, the coordinates and
+/// every script that moves the figure ([`State::scripts_of`]).
+fn rename_everywhere(
+    snap: &Snapshot,
+    side: Side,
+    offset: usize,
+    new_name: &str,
+    scripts: &[(Uri, Source)],
+    encoding: Encoding,
+) -> std::result::Result<WorkspaceEdit, String> {
+    let edits = skel_ide::rename(&snap.analysis, side, offset, new_name)?;
+    let mut edit = workspace_edit(snap, edits);
+    let Some(joint) = joint_named_at(snap, side, offset) else {
+        return Ok(edit);
+    };
+    let in_scripts: Vec<(Uri, TextEdit)> =
+        script_edits(scripts, &joint, new_name, encoding).collect();
+    if !in_scripts.is_empty() && skel_ide::SCRIPT_KEYWORDS.contains(&new_name) {
+        return Err(format!(
+            "`{new_name}` is a word of the script language, and a script moves `{joint}`: choose another name"
+        ));
+    }
+    let changes = edit.changes.get_or_insert_with(Default::default);
+    for (uri, e) in in_scripts {
+        changes.entry(uri).or_default().push(e);
+    }
+    Ok(edit)
+}
+
+/// The joint named under `offset` in a figure's file, if one is (what a rename renames).
+fn joint_named_at(snap: &Snapshot, side: Side, offset: usize) -> Option<String> {
+    let place = skel_ide::prepare_rename(&snap.analysis, side, offset).ok()?;
+    let sources = snap.sources();
+    let text = &sources.source(place.side)?.text;
+    text.get(place.start..place.end).map(str::to_string)
+}
+
+/// An edit replacing each use of `joint` in each script with `new_text` (for references, the
+/// edits' ranges are the uses).
+fn script_edits<'s>(
+    scripts: &'s [(Uri, Source)],
+    joint: &'s str,
+    new_text: &'s str,
+    encoding: Encoding,
+) -> impl Iterator<Item = (Uri, TextEdit)> + 's {
+    scripts.iter().flat_map(move |(uri, source)| {
+        skel_ide::joint_uses(&source.text, joint)
+            .into_iter()
+            .map(move |r| {
+                let range = source.index.range(&source.text, r.start, r.end, encoding);
+                (uri.clone(), TextEdit::new(range, new_text.to_string()))
+            })
     })
 }
 

@@ -275,6 +275,46 @@ impl State {
         )
     }
 
+    /// The scripts that move the figure `key`, with their texts: every `.moves` file in the
+    /// figure's folder, on disk or open (unsaved ones too), whose figure
+    /// ([`State::script_figure`]) is this one. A rename of a joint edits them, and its
+    /// references include them.
+    pub fn scripts_of(&mut self, key: &Key) -> Vec<(Uri, Source)> {
+        let Some(folder) = uri_of(key, Side::Skeleton)
+            .and_then(|u| u.to_file_path().map(|p| p.into_owned()))
+            .and_then(|p| p.parent().map(std::path::Path::to_path_buf))
+        else {
+            return Vec::new();
+        };
+        let on_disk = std::fs::read_dir(&folder)
+            .map(|entries| {
+                entries
+                    .flatten()
+                    .map(|e| e.path())
+                    .filter(|p| p.extension().is_some_and(|e| e == "moves"))
+                    .filter_map(|p| Uri::from_file_path(&p))
+                    .collect::<Vec<_>>()
+            })
+            .unwrap_or_default();
+        let open = self.open.keys().filter(|u| {
+            is_script(u)
+                && u.to_file_path()
+                    .is_some_and(|p| p.parent() == Some(folder.as_path()))
+        });
+        let mut scripts: Vec<Uri> = on_disk.into_iter().chain(open.cloned()).collect();
+        scripts.sort_by(|a, b| a.as_str().cmp(b.as_str()));
+        scripts.dedup();
+        let mut out = Vec::new();
+        for uri in scripts {
+            let moves_it =
+                matches!(self.script_figure(&uri), ScriptFigure::Local(k, _) if &k == key);
+            if let Some(source) = self.source(&uri).filter(|_| moves_it) {
+                out.push((uri, source));
+            }
+        }
+        out
+    }
+
     /// Both sides' texts of a figure, for an analysis.
     pub fn sources(&mut self, key: &Key) -> (Option<Source>, Option<Source>) {
         let skel = uri_of(key, Side::Skeleton).and_then(|u| self.source(&u));
