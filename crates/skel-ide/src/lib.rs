@@ -19,12 +19,14 @@ mod tokens;
 pub use actions::{code_actions, CodeAction};
 pub use complete::{completions, Completion, CompletionKind};
 pub use navigate::{definition, highlights, hover, prepare_rename, references, rename, Hover};
-pub use outline::{folding_ranges, selection_ranges, symbols, Fold, FoldKind, Symbol};
+pub use outline::{
+    folding_ranges, joint_search, selection_ranges, symbols, Fold, FoldKind, JointMatch, Symbol,
+};
 pub use run::{run_script, Budget, ScriptRun, Stopped};
 pub use script::{
-    figure_candidates, joint_uses, script_completions, script_definition, script_folding_ranges,
-    script_highlights, script_hover, script_joint_at, script_symbols, ScriptAnalysis, ScriptName,
-    ScriptNameKind, SCRIPT_KEYWORDS,
+    figure_candidates, joint_uses, no_figure_message, script_completions, script_definition,
+    script_folding_ranges, script_highlights, script_hover, script_joint_at, script_symbols,
+    ScriptAnalysis, ScriptName, ScriptNameKind, SCRIPT_KEYWORDS,
 };
 pub use tokens::{semantic_tokens, TokenKind, TokenModifier, TOKEN_KINDS, TOKEN_MODIFIERS};
 

@@ -267,3 +267,59 @@ pub fn selection_ranges(analysis: &Analysis, side: Side, offset: usize) -> Vec<P
     push(place(0, text.len()));
     out
 }
+/// A joint found by a workspace-wide search: its name, where it is placed in the
+/// description, and its parent's name.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct JointMatch {
+    pub name: String,
+    pub placed: Place,
+    pub parent: Option<String>,
+}
+
+/// The figure's joints whose names contain `query` (any case; an empty query matches
+/// every joint), in tree order, at most `limit` of them: the editor's workspace symbols.
+pub fn joint_search(analysis: &Analysis, query: &str, limit: usize) -> Vec<JointMatch> {
+    let query = query.to_lowercase();
+    let figure = &analysis.checked.figure;
+    (0..figure.len() as u32)
+        .filter(|&j| query.is_empty() || figure.name(j).to_lowercase().contains(&query))
+        .take(limit)
+        .map(|j| {
+            let at = figure.placed_at[j as usize];
+            JointMatch {
+                name: figure.name(j).to_string(),
+                placed: Place {
+                    side: Side::Skeleton,
+                    start: at.start as usize,
+                    end: at.end as usize,
+                },
+                parent: figure.parent(j).map(|p| figure.name(p).to_string()),
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joint_search_matches_any_case_in_tree_order_up_to_the_limit() {
+        let analysis = Analysis::new(
+            Some("begin body (L_Hip l_knee l_ankle) (r_hip r_knee) end\n"),
+            None,
+        );
+        let names = |q: &str, limit: usize| -> Vec<String> {
+            joint_search(&analysis, q, limit)
+                .into_iter()
+                .map(|m| m.name)
+                .collect()
+        };
+        assert_eq!(names("HIP", 10), ["L_Hip", "r_hip"]);
+        assert_eq!(names("", 2), ["body", "L_Hip"]);
+        let knee = &joint_search(&analysis, "l_knee", 10)[0];
+        assert_eq!(knee.parent.as_deref(), Some("L_Hip"));
+        assert_eq!(knee.placed.side, Side::Skeleton);
+        assert_eq!((knee.placed.start, knee.placed.end), (18, 24));
+    }
+}

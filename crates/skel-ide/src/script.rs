@@ -111,6 +111,18 @@ impl ScriptAnalysis {
     }
 }
 
+/// W0412's message: a script with no figure, and the skeleton files looked for (as the user
+/// reads their names).
+pub fn no_figure_message(looked_for: &[String]) -> String {
+    let names: Vec<String> = looked_for.iter().map(|n| format!("`{n}`")).collect();
+    let bundled: Vec<&str> = skel_model::bundled::FIGURES.iter().map(|f| f.0).collect();
+    format!(
+        "no figure for this script: looked for {} in its folder, and no bundled figure ({}) has its name; only the syntax is checked\nhelp: a script `NAME.moves` or `NAME-anything.moves` moves `NAME.skel` beside it, or the bundled figure `NAME`",
+        names.join(" or "),
+        bundled.join(", ")
+    )
+}
+
 /// The figures a script file could move, best first: `human-wave.moves` → `human-wave`,
 /// `human`; `a-b-c.moves` → `a-b-c`, `a-b`, `a`. The first whose `NAME.skel` exists in the
 /// script's folder is the one (then the first that is a bundled figure's name).
@@ -707,6 +719,31 @@ mod tests {
 
     fn labels(c: &[Completion]) -> Vec<&str> {
         c.iter().map(|c| c.label.as_str()).collect()
+    }
+
+    #[test]
+    fn joint_uses_are_what_the_syntax_makes_joints() {
+        let text = "/* l_knee */\nbend l_knee x 10\npivot l_hip about l_knee x 5\n";
+        let uses: Vec<usize> = joint_uses(text, "l_knee").iter().map(|r| r.start).collect();
+        // Not the comment: the turning joint and the pivot.
+        assert_eq!(uses, [18, 48]);
+        let analysis = script(text);
+        let at = script_joint_at(&analysis, 50).unwrap();
+        assert_eq!(&text[at.start..at.end], "l_knee");
+        assert_eq!(script_highlights(&analysis, 50).len(), 2);
+        assert!(
+            script_joint_at(&analysis, 25).is_none(),
+            "an axis is not a joint"
+        );
+    }
+
+    #[test]
+    fn the_no_figure_message_names_what_was_looked_for_and_the_bundled_figures() {
+        let m = no_figure_message(&["my-robot.skel".into(), "my.skel".into()]);
+        assert!(
+            m.starts_with("no figure for this script: looked for `my-robot.skel` or `my.skel` in its folder, and no bundled figure (human, dragon, hand)"),
+            "{m}"
+        );
     }
 
     #[test]

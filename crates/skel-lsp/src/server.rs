@@ -85,25 +85,19 @@ impl ScriptSnapshot {
     pub(crate) fn diagnostics(&self) -> Vec<Diagnostic> {
         let mut out = convert::to_lsp(self.analysis.diagnostics(), &self.sources());
         if let Some(looked_for) = &self.missing {
-            let names: Vec<String> = looked_for
-                .iter()
-                .map(|n| format!("`{}`", state::display_name(n)))
-                .collect();
-            let bundled: Vec<&str> = skel_model::bundled::FIGURES.iter().map(|f| f.0).collect();
+            let names: Vec<String> = looked_for.iter().map(|n| state::display_name(n)).collect();
             out.insert(
                 0,
                 Diagnostic {
                     range: Range::default(),
                     severity: Some(DiagnosticSeverity::WARNING),
                     code: Some(NumberOrString::String(
-                        skel_diagnostics::Code::NoFigureForScript.as_str().to_string(),
+                        skel_diagnostics::Code::NoFigureForScript
+                            .as_str()
+                            .to_string(),
                     )),
                     source: Some("skel".to_string()),
-                    message: format!(
-                        "no figure for this script: looked for {} in its folder, and no bundled figure ({}) has its name; only the syntax is checked\nhelp: a script `NAME.moves` or `NAME-anything.moves` moves `NAME.skel` beside it, or the bundled figure `NAME`",
-                        names.join(" or "),
-                        bundled.join(", ")
-                    ),
+                    message: skel_ide::no_figure_message(&names),
                     ..Default::default()
                 },
             );
@@ -134,6 +128,10 @@ impl ScriptSnapshot {
         out
     }
 }
+
+/// The most joints a workspace-symbol search answers with: enough to pick from, few enough
+/// to send at once.
+const WORKSPACE_SYMBOLS: usize = 1000;
 
 /// Runs `f` on the blocking pool; a panic becomes an internal-error response.
 pub(crate) async fn compute<T: Send + 'static>(
@@ -833,7 +831,7 @@ impl LanguageServer for Backend {
         &self,
         params: WorkspaceSymbolParams,
     ) -> Result<Option<WorkspaceSymbolResponse>> {
-        let query = params.query.to_lowercase();
+        let query = params.query;
         // Every figure open, and every skeleton under the workspace folders.
         let (mut uris, roots): (Vec<Uri>, _) = {
             let st = self.lock();
@@ -855,41 +853,29 @@ impl LanguageServer for Backend {
                 continue;
             }
             let q = query.clone();
+            let limit = WORKSPACE_SYMBOLS - out.len();
             let found = compute(move || {
-                let figure = &snap.analysis.checked.figure;
                 let sources = snap.sources();
-                let mut found = Vec::new();
-                for j in 0..figure.len() as u32 {
-                    let name = figure.name(j);
-                    if !q.is_empty() && !name.to_lowercase().contains(&q) {
-                        continue;
-                    }
-                    let at = figure.placed_at[j as usize];
-                    let place = skel_ide::Place {
-                        side: Side::Skeleton,
-                        start: at.start as usize,
-                        end: at.end as usize,
-                    };
-                    if let Some(location) = sources.location(place) {
+                skel_ide::joint_search(&snap.analysis, &q, limit)
+                    .into_iter()
+                    .filter_map(|m| {
                         #[allow(deprecated)]
-                        found.push(SymbolInformation {
-                            name: name.to_string(),
-                            kind: SymbolKind::OBJECT,
-                            tags: None,
-                            deprecated: None,
-                            location,
-                            container_name: figure.parent(j).map(|p| figure.name(p).to_string()),
-                        });
-                    }
-                    if found.len() >= 1000 {
-                        break;
-                    }
-                }
-                found
+                        sources
+                            .location(m.placed)
+                            .map(|location| SymbolInformation {
+                                name: m.name,
+                                kind: SymbolKind::OBJECT,
+                                tags: None,
+                                deprecated: None,
+                                location,
+                                container_name: m.parent,
+                            })
+                    })
+                    .collect::<Vec<_>>()
             })
             .await?;
             out.extend(found);
-            if out.len() >= 1000 {
+            if out.len() >= WORKSPACE_SYMBOLS {
                 break;
             }
         }
