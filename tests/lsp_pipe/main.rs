@@ -6,6 +6,7 @@ mod client;
 mod documents;
 mod files;
 mod formatting;
+mod hints;
 mod lifecycle;
 mod line_endings;
 mod messages;

@@ -10,6 +10,7 @@
 
 mod actions;
 mod complete;
+mod hints;
 mod navigate;
 mod outline;
 mod run;
@@ -18,6 +19,7 @@ mod tokens;
 
 pub use actions::{code_actions, CodeAction};
 pub use complete::{completions, Completion, CompletionKind};
+pub use hints::{inlay_hints, InlayHint};
 pub use navigate::{definition, highlights, hover, prepare_rename, references, rename, Hover};
 pub use outline::{
     folding_ranges, joint_search, selection_ranges, symbols, Fold, FoldKind, JointMatch, Symbol,

@@ -478,6 +478,7 @@ impl LanguageServer for Backend {
                 document_symbol_provider: Some(OneOf::Left(true)),
                 workspace_symbol_provider: Some(OneOf::Left(true)),
                 folding_range_provider: Some(FoldingRangeProviderCapability::Simple(true)),
+                inlay_hint_provider: Some(OneOf::Left(true)),
                 selection_range_provider: Some(SelectionRangeProviderCapability::Simple(true)),
                 completion_provider: Some(CompletionOptions {
                     trigger_characters: Some(vec!["(".to_string(), " ".to_string()]),
@@ -880,6 +881,41 @@ impl LanguageServer for Backend {
             }
         }
         Ok(Some(WorkspaceSymbolResponse::Flat(out)))
+    }
+
+    /// Segment lengths after a coordinate file's lines (docs/lsp.md).
+    async fn inlay_hint(&self, params: InlayHintParams) -> Result<Option<Vec<InlayHint>>> {
+        let uri = params.text_document.uri;
+        if is_script(&uri) || side_of(&uri) != Side::Coords {
+            return Ok(Some(Vec::new()));
+        }
+        let snap = self.snapshot(&uri).await?;
+        let range = params.range;
+        compute(move || {
+            let sources = snap.sources();
+            let hints = skel_ide::inlay_hints(&snap.analysis)
+                .into_iter()
+                .filter_map(|h| {
+                    let at = skel_ide::Place {
+                        side: h.side,
+                        start: h.at,
+                        end: h.at,
+                    };
+                    let position = sources.range(at).start;
+                    (range.start <= position && position <= range.end).then_some(InlayHint {
+                        position,
+                        label: InlayHintLabel::String(h.label),
+                        kind: None,
+                        text_edits: None,
+                        tooltip: None,
+                        padding_left: Some(true),
+                        padding_right: None,
+                        data: None,
+                    })
+                });
+            Some(hints.collect())
+        })
+        .await
     }
 
     async fn folding_range(&self, params: FoldingRangeParams) -> Result<Option<Vec<FoldingRange>>> {
