@@ -533,6 +533,7 @@ impl Roles {
             6 => self.tripods(figure).map(|_| "tripod"),
             _ => Err(self.refusal(
                 figure,
+                "walk",
                 format!(
                     "skelsim walks figures with 2 legs (`walk`) or 6 (`tripod`): {}",
                     self.found(figure)
@@ -552,6 +553,7 @@ impl Roles {
             ([l], [r]) => Ok([*l, *r]),
             _ => Err(self.refusal(
                 figure,
+                program,
                 format!(
                     "`{program}` needs two legs, one on each side: {}",
                     self.found(figure)
@@ -568,6 +570,7 @@ impl Roles {
             ([l0, l1, l2], [r0, r1, r2]) => Ok([[*l0, *r1, *l2], [*r0, *l1, *r2]]),
             _ => Err(self.refusal(
                 figure,
+                "tripod",
                 format!(
                     "`tripod` needs six legs, three on each side: {}",
                     self.found(figure)
@@ -620,8 +623,9 @@ impl Roles {
     }
 
     /// A refusal pointing at the figure's files: at each leg found (or, with none, at the top
-    /// node), at the chains that reach the ground without being legs, and at the ground.
-    pub fn refusal(&self, figure: &Figure, message: String) -> Box<Diagnostic> {
+    /// node), at the chains that reach the ground without being legs, and at the ground. Its
+    /// help shows how `program`'s call names the joints itself.
+    pub fn refusal(&self, figure: &Figure, program: &str, message: String) -> Box<Diagnostic> {
         let primary = match self.legs.first() {
             Some(l) => Label::new(
                 figure.placed_at[l.top as usize],
@@ -656,10 +660,20 @@ impl Roles {
                 ),
             );
         }
-        Box::new(d.with_help(
+        Box::new(d.with_help(format!(
             "legs are found from the tree and the coordinates, not the names (docs/walking.md); \
-             name the joints in a script to choose them yourself (`walk left HIP KNEE ANKLE BALL TOE HEEL right ...`)",
-        ))
+             name the joints in a script to choose them yourself (`{}`)",
+            naming_example(program)
+        )))
+    }
+}
+
+/// How a call of `program` names its legs' joints itself.
+fn naming_example(program: &str) -> &'static str {
+    match program {
+        "kneebend" => "kneebend depth 20 ankles LEFT RIGHT knees LEFT RIGHT hips LEFT RIGHT",
+        "tripod" => "tripod legs HIP KNEE ANKLE ... (six legs: the first tripod, then the second)",
+        _ => "walk left HIP KNEE ANKLE BALL TOE HEEL right ...",
     }
 }
 
@@ -894,6 +908,16 @@ mod tests {
             "{}",
             d.message
         );
+        // Each program's help shows its own call.
+        let help = |d: Box<Diagnostic>| d.help.unwrap_or_default();
+        let kneebend = help(find(&one).walk_legs(&one, "kneebend").unwrap_err());
+        assert!(
+            kneebend.contains("(`kneebend depth 20 ankles"),
+            "{kneebend}"
+        );
+        let tripod = help(find(&one).tripods(&one).unwrap_err());
+        assert!(tripod.contains("(`tripod legs HIP KNEE ANKLE"), "{tripod}");
+        assert!(help(d).contains("(`walk left HIP KNEE ANKLE"));
     }
 
     #[test]

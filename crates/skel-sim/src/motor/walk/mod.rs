@@ -97,6 +97,7 @@ fn biped_leg(figure: &Figure, side: usize) -> Result<Vec<JointId>, Box<Diagnosti
         }
         _ => Err(roles.refusal(
             figure,
+            "walk",
             format!(
                 "`walk` rolls each foot over its heel, ball and toe: the {} foot below `{}` has {}",
                 found.side.word(),
