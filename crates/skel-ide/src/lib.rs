@@ -28,7 +28,7 @@ pub use run::{run_script, Budget, ScriptRun, Stopped};
 pub use script::{
     figure_candidates, joint_uses, no_figure_message, script_completions, script_definition,
     script_folding_ranges, script_highlights, script_hover, script_joint_at, script_symbols,
-    ScriptAnalysis, ScriptName, ScriptNameKind, SCRIPT_KEYWORDS,
+    ScriptAnalysis, ScriptName, ScriptNameKind,
 };
 pub use tokens::{semantic_tokens, TokenKind, TokenModifier, TOKEN_KINDS, TOKEN_MODIFIERS};
 

@@ -147,11 +147,19 @@ pub fn figure_candidates(file_name: &str) -> Vec<String> {
 /// searched and renamed without checking each against the figure.
 pub fn joint_uses(text: &str, joint: &str) -> Vec<std::ops::Range<usize>> {
     let parsed = skel_syntax::parse_moves(text, Side::Script.file_id());
-    collect_names(&parsed.tree, text)
-        .into_iter()
-        .filter(|n| n.kind == ScriptNameKind::Joint && text.get(n.start..n.end) == Some(joint))
+    uses_of(&collect_names(&parsed.tree, text), text, joint).collect()
+}
+
+/// The ranges of `names` that name the joint `joint`.
+fn uses_of<'n>(
+    names: &'n [ScriptName],
+    text: &'n str,
+    joint: &'n str,
+) -> impl Iterator<Item = std::ops::Range<usize>> + 'n {
+    names
+        .iter()
+        .filter(move |n| n.kind == ScriptNameKind::Joint && text.get(n.start..n.end) == Some(joint))
         .map(|n| n.start..n.end)
-        .collect()
 }
 
 /// Where the joint named under (or just before) `offset` in a script is named, if a joint is
@@ -170,8 +178,8 @@ pub fn script_highlights(analysis: &ScriptAnalysis, offset: usize) -> Vec<Place>
     let Some(at) = script_joint_at(analysis, offset) else {
         return Vec::new();
     };
-    joint_uses(&analysis.text, &analysis.text[at.start..at.end])
-        .into_iter()
+    let text = &analysis.text;
+    uses_of(&analysis.names, text, &text[at.start..at.end])
         .map(|r| Place {
             side: Side::Script,
             start: r.start,
@@ -179,11 +187,6 @@ pub fn script_highlights(analysis: &ScriptAnalysis, offset: usize) -> Vec<Place>
         })
         .collect()
 }
-
-/// Words a script reads as its own, so that no joint a script names can be renamed to one.
-pub const SCRIPT_KEYWORDS: &[&str] = &[
-    "bend", "pivot", "about", "over", "frame", "reset", "repeat", "together", "end",
-];
 
 fn collect_names(tree: &MovesTree, text: &str) -> Vec<ScriptName> {
     let mut out = Vec::new();

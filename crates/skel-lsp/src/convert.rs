@@ -34,6 +34,13 @@ impl Sources<'_> {
         }
     }
 
+    pub fn position(&self, side: Side, offset: usize) -> lsp::Position {
+        match self.source(side) {
+            Some(s) => s.index.position(&s.text, offset, self.encoding),
+            None => lsp::Position::default(),
+        }
+    }
+
     pub fn location(&self, place: Place) -> Option<lsp::Location> {
         let uri = match place.side {
             Side::Script => self.script?.0.clone(),

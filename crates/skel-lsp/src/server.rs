@@ -896,12 +896,7 @@ impl LanguageServer for Backend {
             let hints = skel_ide::inlay_hints(&snap.analysis)
                 .into_iter()
                 .filter_map(|h| {
-                    let at = skel_ide::Place {
-                        side: h.side,
-                        start: h.at,
-                        end: h.at,
-                    };
-                    let position = sources.range(at).start;
+                    let position = sources.position(h.side, h.at);
                     (range.start <= position && position <= range.end).then_some(InlayHint {
                         position,
                         label: InlayHintLabel::String(h.label),
@@ -1237,7 +1232,7 @@ fn rename_everywhere(
     };
     let in_scripts: Vec<(Uri, TextEdit)> =
         script_edits(scripts, &joint, new_name, encoding).collect();
-    if !in_scripts.is_empty() && skel_ide::SCRIPT_KEYWORDS.contains(&new_name) {
+    if !in_scripts.is_empty() && skel_syntax::moves::KEYWORDS.contains(&new_name) {
         return Err(format!(
             "`{new_name}` is a word of the script language, and a script moves `{joint}`: choose another name"
         ));

@@ -4,7 +4,7 @@
 use crate::figure::{Axis, Figure, JointId, NO_PARENT};
 use crate::suggest::Suggester;
 use skel_diagnostics::{Code, Diagnostic, Diagnostics, FileId, Label, Span};
-use skel_syntax::token::{BadKind, WordKind};
+use skel_syntax::token::{non_finite, BadKind, NonFinite, WordKind};
 use skel_syntax::tree::CoordsTree;
 
 /// How many joints without coordinates get a diagnostic each before the rest are summarised.
@@ -249,13 +249,10 @@ fn number(text: &str, kind: WordKind) -> Result<f64, NotFinite> {
             _ => Err(NotFinite::TooLarge),
         };
     }
-    let lower = text.to_ascii_lowercase();
-    // `-inf` and `+nan` are malformed words, not names: compare without the sign.
-    let unsigned = lower.trim_start_matches(['+', '-']);
-    Err(match kind {
-        WordKind::Bad(BadKind::Char) => NotFinite::NotANumber,
-        _ if unsigned == "nan" => NotFinite::NaN,
-        _ if matches!(unsigned, "inf" | "infinity") => NotFinite::Infinite,
+    Err(match (kind, non_finite(text)) {
+        (WordKind::Bad(BadKind::Char), _) => NotFinite::NotANumber,
+        (_, Some(NonFinite::NaN)) => NotFinite::NaN,
+        (_, Some(NonFinite::Infinite)) => NotFinite::Infinite,
         _ if text.parse::<f64>().is_ok_and(f64::is_finite) => NotFinite::Exponent,
         _ => NotFinite::Other,
     })

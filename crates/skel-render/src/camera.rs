@@ -120,6 +120,11 @@ enum Kind {
     },
 }
 
+/// The point a perspective camera looks at: its `--target`, else the framed box's centre.
+pub fn looked_at(target: Option<DVec3>, bounds: Bounds) -> DVec3 {
+    target.unwrap_or(bounds.centre())
+}
+
 /// How much of the picture the framed sequence fills, at most.
 const FILL: f64 = 0.86;
 
@@ -133,7 +138,7 @@ impl Camera {
                 let View::Perspective { eye, target, fov } = view else {
                     unreachable!("only perspective has no orthographic axes")
                 };
-                let target = target.unwrap_or(bounds.centre());
+                let target = looked_at(target, bounds);
                 let radius = (bounds.size().length() * 0.5).max(1e-6);
                 let distance = radius / (fov.to_radians() * 0.5).tan() * 1.15;
                 let eye = eye.unwrap_or_else(|| {

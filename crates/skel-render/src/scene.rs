@@ -217,10 +217,9 @@ pub fn view_problem(view: View, frames: &Frames) -> Option<String> {
         return None;
     };
     let bounds = sequence_bounds(frames);
-    let looked_at = target.unwrap_or(bounds.centre());
     // A millionth of the framed box: nearer than that, the direction is rounding noise.
     let near = bounds.size().length() * 1e-6;
-    ((looked_at - eye).length() <= near).then(|| {
+    ((crate::camera::looked_at(target, bounds) - eye).length() <= near).then(|| {
         let point = |p: DVec3| {
             [p.x, p.y, p.z]
                 .map(|v| skel_diagnostics::decimal(v, 4))

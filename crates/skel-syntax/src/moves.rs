@@ -9,7 +9,7 @@
 //! zero-width `end`, with one diagnostic, as the skeleton lexer does for `begin`.
 
 use crate::lexer::Lexer;
-use crate::token::{BadKind, Comment, Tok, WordKind};
+use crate::token::{non_finite, BadKind, Comment, NonFinite, Tok, WordKind};
 use crate::tree::Word;
 use lalrpop_util::{ErrorRecovery, ParseError};
 use skel_diagnostics::{Code, Diagnostic, Diagnostics, FileId, Label, Span};
@@ -471,11 +471,9 @@ impl MovesBuilder<'_> {
         let before = self.text[..at].trim_end_matches([' ', '\t']);
         let start = before.rfind([' ', '\t', '\n']).map_or(0, |i| i + 1);
         let word = &before[start..];
-        let unsigned = word.trim_start_matches(['-', '+']).to_ascii_lowercase();
-        let why = match unsigned.as_str() {
-            "nan" => "NaN is not a number of degrees",
-            "inf" | "infinity" => "infinity is not a number of degrees",
-            _ => return None,
+        let why = match non_finite(word)? {
+            NonFinite::NaN => "NaN is not a number of degrees",
+            NonFinite::Infinite => "infinity is not a number of degrees",
         };
         Some(
             Diagnostic::new(

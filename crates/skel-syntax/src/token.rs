@@ -51,3 +51,24 @@ pub enum WordKind {
 pub struct Comment {
     pub span: Span,
 }
+
+/// A number that is not finite, as a word spells it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NonFinite {
+    NaN,
+    Infinite,
+}
+
+/// Whether a word spells a number that is not finite: `nan`, `inf` or `infinity`, in any
+/// case, with or without a sign. The lexer reads them as names (a joint may be called so);
+/// a check that expects a number says what they are.
+pub fn non_finite(word: &str) -> Option<NonFinite> {
+    let unsigned = word.trim_start_matches(['+', '-']);
+    if unsigned.eq_ignore_ascii_case("nan") {
+        Some(NonFinite::NaN)
+    } else if unsigned.eq_ignore_ascii_case("inf") || unsigned.eq_ignore_ascii_case("infinity") {
+        Some(NonFinite::Infinite)
+    } else {
+        None
+    }
+}
