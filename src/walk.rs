@@ -294,7 +294,14 @@ fn leg_rows(figure: &Figure, found: &Roles) -> Vec<Vec<String>> {
             place.to_string(),
         ];
         row.extend([l.leg.hip, l.leg.knee, l.leg.ankle].map(|j| joint(Some(j))));
-        row.extend([l.leg.ball, l.leg.toe, l.leg.heel].map(joint));
+        row.extend([l.leg.ball, l.leg.toe].map(joint));
+        // A foot that rolls without a heel joint gets a heel point made from it.
+        let made = l.leg.heel.is_none() && l.leg.ball.is_some() && l.leg.toe.is_some();
+        row.push(if made {
+            "(made)".to_string()
+        } else {
+            joint(l.leg.heel)
+        });
         if tripods {
             row.push(["A", "B"][l.leg.group].to_string());
         }

@@ -360,39 +360,114 @@ fn a_figure_without_two_or_six_legs_is_refused_in_its_own_files() {
     );
 }
 
-/// An imported motion-capture figure (CMU subject 11, a figure we did not write): its legs,
-/// sides (from the hips: `lhipjoint` and `rhipjoint` both start at the root) and arms are
-/// found, and the walk is refused for the one thing it lacks, a heel (issue 15, item 2).
-#[test]
-fn an_imported_cmu_figure_s_roles_are_found_and_its_missing_heel_named() {
-    let dir = tempfile::tempdir().unwrap();
+/// CMU subject 11 imported (`skelsim import`) at `scale`, into `dir`: its `.skel`.
+fn import_cmu(dir: &Path, scale: f64) -> PathBuf {
     skelsim()
         .arg("import")
-        .arg(Path::new(ROOT).join("tests/data/mocap/11.asf"))
+        .arg(skel_testkit::mocap_path("11.asf"))
+        .arg("--scale")
+        .arg(scale.to_string())
         .arg("-o")
-        .arg(dir.path())
+        .arg(dir)
         .assert()
         .success();
+    dir.join("11.skel")
+}
+
+/// An imported motion-capture figure (CMU subject 11, a figure we did not write): its legs,
+/// sides (from the hips: `lhipjoint` and `rhipjoint` both start at the root), arms and
+/// pelvis (the root: the legs hang from it) are found, and its feet, `lfoot ltoes
+/// ltoes_end` with no heel joint, get a heel made from them.
+#[test]
+fn an_imported_cmu_figure_s_roles_are_found_and_its_heel_made() {
+    let dir = tempfile::tempdir().unwrap();
+    let skel = import_cmu(dir.path(), 1.0);
     let output = skelsim()
         .arg("walk")
-        .arg(dir.path().join("11.skel"))
+        .arg(&skel)
         .arg("--roles")
         .output()
         .unwrap();
     let stderr = stderr_of(&output);
     let table = String::from_utf8(output.stdout).unwrap();
-    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
     for line in [
-        "2 legs: cannot walk",
-        "1    left   -      lfemur  ltibia  lfoot  ltoes  ltoes_end  -",
-        "2    right  -      rfemur  rtibia  rfoot  rtoes  rtoes_end  -",
+        "2 legs: `walk`",
+        "1    left   -      lfemur  ltibia  lfoot  ltoes  ltoes_end  (made)",
+        "2    right  -      rfemur  rtibia  rfoot  rtoes  rtoes_end  (made)",
+        "pelvis: body",
         "1    left   lhumerus  lradius",
         "2    right  rhumerus  rradius",
     ] {
         assert!(table.contains(line), "{line:?} in\n{table}");
     }
-    assert!(
-        stderr.contains("the left foot below `lfoot` has no heel"),
-        "{stderr}"
-    );
+}
+
+/// `skelsim analyze --json` of `frames` (on the ground `ground`, checked against the
+/// figure `skel`'s ranges).
+fn analysis(frames: &Path, skel: &Path, ground: f64) -> serde_json::Value {
+    let output = skelsim()
+        .arg("analyze")
+        .arg(frames)
+        .arg("--figure")
+        .arg(skel)
+        .arg("--ground")
+        .arg(ground.to_string())
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    serde_json::from_slice(&output.stdout).unwrap()
+}
+
+/// CMU subject 11 walks (issue 15, item 2): imported at CMU's scale (metres) and at scale
+/// 1 (the ASF's own units), walked with `--strict` (no request shortened by a range), and
+/// measured from the frames alone by `skelsim analyze`: every foot's slip under 1% of the
+/// stride, nothing below the ground by more than 1 mm (at the metre scale), no angle past
+/// its range, and the body forward by the steps' length within 5%. The two scales make the
+/// same walk, up to the scale: lengths are relative to the legs.
+#[test]
+fn an_imported_cmu_figure_walks_the_same_at_any_scale() {
+    const CMU: f64 = 0.056444;
+    let mut walks = Vec::new();
+    for scale in [CMU, 1.0] {
+        let dir = tempfile::tempdir().unwrap();
+        let skel = import_cmu(dir.path(), scale);
+        let out = dir.path().join("walk.json");
+        let frames = walk(&skel, &["--strict"], &out);
+        // The ground: the lowest joint at rest (the top node aside), the toes.
+        let ground = frames.frames[0].positions[1..]
+            .iter()
+            .map(|p| p[1])
+            .fold(f64::INFINITY, f64::min);
+        let a = analysis(&out, &skel, ground);
+        let q = &a["quality"];
+        let stride = a["spatiotemporal"]["stride_length"].as_f64().unwrap();
+        assert!(stride > 0.5 * 0.88 * scale / CMU, "stride {stride}");
+        let slip = q["slip"]["max_percent_of_stride"].as_f64().unwrap();
+        assert!(slip < 1.0, "slip {slip}% of the stride");
+        let depth = q["penetration"]["depth"].as_f64().unwrap();
+        assert!(depth < 1e-3 * scale / CMU, "{depth} below the ground");
+        assert_eq!(q["limits"]["count"].as_u64(), Some(0), "{}", q["limits"]);
+        assert_eq!(a["feet"].as_array().unwrap().len(), 2);
+        // 8 steps of half a stride each.
+        let body = |f: usize| frames.frames[f].positions[0][2];
+        let progress = body(frames.frames.len() - 1) - body(0);
+        let planned = 8.0 * stride / 2.0;
+        assert!(
+            (progress / planned - 1.0).abs() < 0.05,
+            "forward {progress} of {planned}"
+        );
+        walks.push((scale, frames));
+    }
+    let (metres, units) = (&walks[0].1, &walks[1].1);
+    let same = |n: &str| n.to_string();
+    let mut scaled = units.clone();
+    for f in &mut scaled.frames {
+        for p in &mut f.positions {
+            *p = p.map(|c| c * CMU);
+        }
+    }
+    let worst = largest_difference(metres, &scaled, &same);
+    assert!(worst < 1e-6, "the walks differ by {worst} m once scaled");
 }

@@ -210,6 +210,27 @@ fn the_human_walks_eight_steps() {
     check_criteria("human", frames.len(), &m, stride, expected, 1e-3, bob);
 }
 
+/// Figures with initial orientations (`axis` clauses, as imported ones have) walk through
+/// the processor as the others do (issue 15, item 2): the human and the dragon with every
+/// joint's local axes turned about x, which changes no x axis but every y and z axis, are
+/// walked by placing each leg from its hip and moving the whole figure rigidly, and meet
+/// every criterion.
+#[test]
+fn figures_with_initial_orientations_walk() {
+    let turned_human =
+        || Processor::new(figure(HUMAN_SKEL, &turned_about_x(HUMAN_COORDS))).unwrap();
+    let (sim, frames) = run(turned_human(), "walk steps 8 stride 0.7\n");
+    assert!(sim.figure().has_orientations());
+    let m = measure(&sim, &frames, HUMAN_FEET, 1e-3);
+    let pelvis = id(&sim, "pelvis") as usize;
+    let bob = bob(&frames, id(&sim, "l_heel") as usize, 1e-3, pelvis);
+    check_criteria("turned human", frames.len(), &m, 0.7, 5.6, 1e-3, bob);
+    fn turned_dragon() -> Processor {
+        Processor::new(figure(DRAGON_SKEL, &turned_about_x(DRAGON_COORDS))).unwrap()
+    }
+    check_tripod_of(turned_dragon, "tripod steps 6\n");
+}
+
 #[test]
 fn the_human_walks_at_default_parameters() {
     let (sim, frames) = run(human(), "walk\n");
@@ -257,8 +278,13 @@ const DRAGON_ANKLES: &[&str] = &[
 
 /// The criteria of the dragon's tripod gait (docs/walking.md), from the frames of `script`.
 fn check_tripod(script: &str) {
-    let (sim, frames) = run(dragon(), script);
-    let stride = planned_stride(&dragon(), script);
+    check_tripod_of(dragon, script);
+}
+
+/// [`check_tripod`] on the dragon `make` makes.
+fn check_tripod_of(make: fn() -> Processor, script: &str) {
+    let (sim, frames) = run(make(), script);
+    let stride = planned_stride(&make(), script);
     let steps: f64 = script
         .split_whitespace()
         .skip_while(|w| *w != "steps")

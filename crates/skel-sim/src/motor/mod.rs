@@ -10,6 +10,7 @@
 //! [`PROGRAMS`]; scripts can call it at once.
 
 pub mod kneebend;
+pub mod rigid;
 pub mod roles;
 pub mod walk;
 

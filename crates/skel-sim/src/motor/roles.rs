@@ -19,7 +19,10 @@
 //! - **Sides and order** come from the coordinates (skel's +x is the figure's left, +z its
 //!   front; docs/figures.md): a hip left of the hips' mean x is on the left, and each
 //!   side's legs are ranked front to back by their hips' z.
-//! - The **pelvis** is the legs' nearest common ancestor, unless that is the top node.
+//! - The **pelvis** is the legs' nearest common ancestor: the top node itself when the
+//!   legs hang from it (an imported figure's hips start at its root).
+//! - A foot that rolls (a ball and a toe) without a heel joint gets a **heel point** made
+//!   from the foot ([`made_heel`]).
 //! - An **arm** hangs from the trunk with no contacts and starts where a chain first stands
 //!   clearly off the centre line (more than [`ARM_OFFSET_SHARE`] of the hips' mean offset:
 //!   the human's clavicles, 2 cm off, do not count; its shoulders, 19 cm off, do): the
@@ -41,6 +44,10 @@ pub const CONTACT_SHARE: f64 = 0.02;
 pub const FOOT_SHARE: f64 = 1.0 / 3.0;
 /// An arm stands off the centre line by more than this share of the hips' mean offset.
 pub const ARM_OFFSET_SHARE: f64 = 0.5;
+/// A foot without a heel joint gets a heel point this share of its ankle-to-toe length
+/// (seen from above) behind the ankle: the bundled human's heel is 7 cm behind an ankle
+/// 20 cm from the toe, where the rule would put it at 6.7 cm.
+pub const HEEL_SHARE: f64 = 1.0 / 3.0;
 
 /// Which side of the figure a limb is on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -405,7 +412,8 @@ fn assign_groups(legs: &mut [LegRoles]) {
     }
 }
 
-/// The legs' nearest common ancestor, when it is not the top node.
+/// The legs' nearest common ancestor: the top node itself when the legs hang from it (an
+/// imported figure's hips start at its root).
 fn pelvis_of(figure: &Figure, legs: &[LegRoles]) -> Option<JointId> {
     // Subtrees are id ranges: one that holds the first and the last leg top holds them all.
     let first = legs.iter().map(|l| l.top).min()?;
@@ -414,7 +422,22 @@ fn pelvis_of(figure: &Figure, legs: &[LegRoles]) -> Option<JointId> {
     while !figure.subtree(candidate).contains(&last) {
         candidate = figure.parent(candidate)?;
     }
-    (candidate != 0).then_some(candidate)
+    Some(candidate)
+}
+
+/// The heel point of a foot that rolls (it has a ball and a toe) but has no heel joint:
+/// on the ground (the height of the foot's lowest joint, the ankle included), straight
+/// behind the ankle along the foot's direction seen from above (ankle to toe) by
+/// [`HEEL_SHARE`] of that distance. A motion-capture foot is `foot toes toes_end`.
+pub fn made_heel(figure: &Figure, ankle: JointId, toe: JointId) -> [f64; 3] {
+    let p = |j: JointId| figure.positions[j as usize];
+    let (a, t) = (p(ankle), p(toe));
+    let lowest = figure
+        .subtree(ankle)
+        .map(|j| p(j)[1])
+        .fold(f64::INFINITY, f64::min);
+    let (dx, dz) = (t[0] - a[0], t[2] - a[2]);
+    [a[0] - HEEL_SHARE * dx, lowest, a[2] - HEEL_SHARE * dz]
 }
 
 /// The arms: off-centre chains hanging from the trunk with no contacts, left first.
@@ -489,13 +512,14 @@ pub fn missing_foot_points(leg: &Leg) -> String {
     if leg.ball.is_none() && leg.toe.is_none() && leg.heel.is_none() {
         return "several toes in front, so it stands flat (as a tripod's foot)".to_string();
     }
-    let missing: Vec<&str> = [(leg.ball, "ball"), (leg.toe, "toe"), (leg.heel, "heel")]
+    // A foot that rolls makes its heel (`made_heel`): only a ball or a toe can be missing.
+    let missing: Vec<&str> = [(leg.ball, "ball"), (leg.toe, "toe")]
         .into_iter()
         .filter(|(j, _)| j.is_none())
         .map(|(_, n)| n)
         .collect();
     format!(
-        "no {} (heel: a contact leaf behind the ankle; toe: the frontmost one; ball: the first joint declaring x on the way to it)",
+        "no {} (toe: the frontmost contact leaf below the ankle; ball: the first joint declaring x on the way to it)",
         missing.join(" or ")
     )
 }
@@ -811,8 +835,8 @@ mod tests {
             legs,
             ["left 0: lf lt la - ls -", "right 0: rf rt ra - rs -"]
         );
-        // They hang from the top node itself: no pelvis.
-        assert_eq!(roles.pelvis, None);
+        // They hang from the top node itself: it is the pelvis.
+        assert_eq!(roles.pelvis, Some(0));
     }
 
     #[test]

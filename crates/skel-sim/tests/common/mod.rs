@@ -47,6 +47,26 @@ pub fn oriented_coords(coords: &str) -> String {
     out
 }
 
+/// `coords` with an `axis A 0 0 XYZ` clause on every line, `A` from a fixed sequence in
+/// −60…60°: every joint's local axes turned about the global x, so that each x axis is
+/// still the global x (a figure that means the same to a walk) but no y or z axis is.
+pub fn turned_about_x(coords: &str) -> String {
+    let mut out = String::new();
+    for (i, line) in coords.lines().enumerate() {
+        match line.trim_end().strip_suffix(';') {
+            Some(entry) if entry.contains(':') && !line.trim_start().starts_with("/*") => {
+                let angle = ((i * 37) % 121) as f64 - 60.0;
+                out.push_str(&format!("{entry} axis {angle} 0 0 XYZ;\n"));
+            }
+            _ => {
+                out.push_str(line);
+                out.push('\n');
+            }
+        }
+    }
+    out
+}
+
 /// The bundled human with every joint's local axes turned (see [`oriented_coords`]).
 pub fn oriented_human() -> Processor {
     let figure = figure(HUMAN_SKEL, &oriented_coords(HUMAN_COORDS));

@@ -5,11 +5,33 @@
 use super::geometry::{ankle_range, heading_of, pitch, sagittal, smooth, wrap, yz};
 use super::plan::*;
 use super::Gait;
+use crate::motor::rigid::{farthest_leaf, Issuer};
 use crate::motor::MotorRun;
 use crate::processor::{Limit, Processor, Refusal, Request};
 use crate::rotation;
 use glam::{DQuat, DVec3};
-use skel_model::{Axis, JointId, NO_PARENT};
+use skel_model::{AngleRange, Axis, JointId};
+
+/// A joint's angle about its x, whatever its place among the joint's declared axes (an
+/// imported joint declares `z y x`).
+fn about_x(sim: &Processor, joint: JointId) -> f64 {
+    let slot = sim.figure().axes[joint as usize]
+        .iter()
+        .position(|d| d.axis == Axis::X);
+    slot.map_or(0.0, |s| sim.angles(joint)[s])
+}
+
+/// A leg's angles in its plane: the foot's heading, the abduction of the plane about it,
+/// the thigh's pitch, the knee's angle, and the foot's and the toes' pitch (degrees).
+#[derive(Clone, Copy, Debug)]
+struct LegPose {
+    facing: DQuat,
+    beta: f64,
+    thigh: f64,
+    knee: f64,
+    foot: f64,
+    toes: f64,
+}
 
 /// A walk running on a processor.
 pub struct Walk {
@@ -17,8 +39,9 @@ pub struct Walk {
     body: JointId,
     frames: u32,
     /// Requests the processor shortened (a bug in the walk if not 0), and the first limit.
-    pub shortened: u32,
-    pub limit: Option<Limit>,
+    issued: Issuer,
+    /// The leaf a placed walk turns the whole figure about ([`Issuer::move_top_to`]).
+    leaf: JointId,
     now: f64,
     /// The primary leg of the last frame.
     last_primary: Option<usize>,
@@ -36,10 +59,10 @@ impl Walk {
         let legs = plan.gait.legs.len();
         Ok(Walk {
             body: sim.figure().root().ok_or("the figure is empty")?,
+            leaf: farthest_leaf(sim).ok_or("the figure has one joint")?,
             plan,
             frames,
-            shortened: 0,
-            limit: None,
+            issued: Issuer::default(),
             now: 0.0,
             last_primary: None,
             supported: Vec::new(),
@@ -56,15 +79,7 @@ impl Walk {
     }
 
     fn issue(&mut self, sim: &mut Processor, request: Request) -> Result<(), (Request, Refusal)> {
-        if request.degrees.abs() < 1e-12 {
-            return Ok(());
-        }
-        let outcome = sim.bend(&request).map_err(|r| (request.clone(), r))?;
-        if let Some(limit) = outcome.limit {
-            self.shortened += 1;
-            self.limit.get_or_insert(limit);
-        }
-        Ok(())
+        self.issued.issue(sim, request)
     }
 
     /// Moves leg `i` by local bends of hip, knee, ankle (and ball of the foot) so that its
@@ -73,7 +88,8 @@ impl Walk {
     /// With `abduct` (where the ankle is), the hip also turns the leg's plane about the
     /// foot's forward axis, so that the ankle keeps its place sideways too: a supporting leg
     /// that is not the primary, whose hip the trunk carries off its foot's line in a turn.
-    /// The ankle turns the foot back to its planned pitch, without a roll.
+    /// The ankle turns the foot back to its planned pitch, without a roll. A placed walk
+    /// (`Plan::placed`) always abducts, to the planned ankle, and its feet tilt with the leg.
     fn place(
         &mut self,
         sim: &mut Processor,
@@ -82,17 +98,37 @@ impl Walk {
         t: f64,
         abduct: Option<DVec3>,
     ) -> Result<(), (Request, Refusal)> {
-        let leg = self.plan.gait.legs[i].clone();
-        let leg = &leg;
+        let pose = self.leg_pose(sim, i, plan, t, abduct);
+        self.set_leg(sim, i, &pose)
+    }
+
+    /// The abduction that puts leg `i`'s ankle at `ankle` in a placed walk (see `place`).
+    fn abduction(&self, sim: &Processor, i: usize, facing: DQuat, ankle: DVec3) -> f64 {
+        let hip = sim.position(self.plan.gait.legs[i].hip);
+        self.plan.geometry[i].abduction(facing.inverse() * (ankle - hip))
+    }
+
+    /// The angles of leg `i` (in its plane) that put its foot where `plan` says.
+    fn leg_pose(
+        &mut self,
+        sim: &Processor,
+        i: usize,
+        plan: FootPlan,
+        t: f64,
+        abduct: Option<DVec3>,
+    ) -> LegPose {
+        let leg = &self.plan.gait.legs[i];
         let mut plan = plan;
-        let g = self.plan.geometry[i].clone();
+        let g = &self.plan.geometry[i];
         let hip = sim.position(leg.hip);
-        let knee_now = sim.angles(leg.knee)[0];
+        let knee_now = about_x(sim, leg.knee);
         let facing = DQuat::from_rotation_y(plan.heading.to_radians());
         // The abduction: the leg, bent in its plane, keeps its ankle `ox` sideways of the
         // hip; tilting that plane by `beta` about the foot's forward axis reaches `v`.
         let mut beta = 0.0;
-        if let Some(ankle) = abduct {
+        if self.plan.placed {
+            beta = self.abduction(sim, i, facing, plan.ankle);
+        } else if let Some(ankle) = abduct {
             let mut v = facing.inverse() * (plan.ankle - hip);
             v.x = (facing.inverse() * (ankle - hip)).x;
             let ox = g.ankle0.x - g.hip0.x;
@@ -104,14 +140,13 @@ impl Walk {
             let u = (t - swing.lift) / (swing.land - swing.lift);
             beta = self.beta[i] * (1.0 - smooth(u));
         }
-        if plan.support.is_some() {
-            self.beta[i] = beta;
-        }
         // The ankle's place in the leg's (tilted) plane: (down, ahead).
-        let in_plane = |ankle: DVec3| {
-            yz(DQuat::from_rotation_z(-beta.to_radians()) * (facing.inverse() * (ankle - hip)))
+        let in_plane = |ankle: DVec3, beta: f64| {
+            let v = DQuat::from_rotation_z(-beta.to_radians()) * (facing.inverse() * (ankle - hip));
+            yz(g.hinge.inverse() * v)
         };
-        let (mut thigh, mut knee) = g.solve(in_plane(plan.ankle), knee_now, plan.support.is_some());
+        let (mut thigh, mut knee) =
+            g.solve(in_plane(plan.ankle, beta), knee_now, plan.support.is_some());
         if plan.support.is_none() {
             // In the air the ankle's angle, not the foot's pitch, goes from its value at
             // the lift to its value at the heel strike; the ankle rises if a toe would
@@ -143,43 +178,73 @@ impl Walk {
                     break;
                 }
                 plan.ankle.y += floor - lowest + 1e-9;
-                (thigh, knee) = g.solve(in_plane(plan.ankle), knee_now, false);
+                if self.plan.placed {
+                    beta = self.abduction(sim, i, facing, plan.ankle);
+                }
+                (thigh, knee) = g.solve(in_plane(plan.ankle, beta), knee_now, false);
             }
             plan.foot = thigh + knee + alpha;
         }
-        let parent = sim.figure().parent[leg.hip as usize];
-        let pframe = if parent == NO_PARENT {
-            DQuat::IDENTITY
-        } else {
-            sim.pose().frames[parent as usize]
-        };
-        // The thigh in the leg's sagittal plane, which faces the foot's heading.
-        let thigh_frame = facing
-            * DQuat::from_rotation_z(beta.to_radians())
-            * DQuat::from_rotation_x(thigh.to_radians());
-        let relative = pframe.inverse() * thigh_frame;
-        let axes = sim.figure().axes[leg.hip as usize];
-        let mut previous = [0.0; 3];
-        previous[..axes.len()].copy_from_slice(sim.angles(leg.hip));
-        let target = rotation::decompose(relative, &axes, previous);
-        for (slot, decl) in axes.iter().enumerate() {
-            let d = target.angles[slot] - sim.angles(leg.hip)[slot];
-            self.issue(sim, Request::bend(leg.hip, decl.axis, d))?;
+        if plan.support.is_some() {
+            self.beta[i] = beta;
         }
-        let d = knee - sim.angles(leg.knee)[0];
+        LegPose {
+            facing,
+            beta,
+            thigh,
+            knee,
+            foot: plan.foot,
+            toes: plan.toes,
+        }
+    }
+
+    /// Bends leg `i`'s hip, knee, ankle and ball of the foot to `pose`.
+    fn set_leg(
+        &mut self,
+        sim: &mut Processor,
+        i: usize,
+        pose: &LegPose,
+    ) -> Result<(), (Request, Refusal)> {
+        let leg = self.plan.gait.legs[i].clone();
+        let hinge = self.plan.geometry[i].hinge;
+        let LegPose {
+            facing,
+            beta,
+            thigh,
+            knee,
+            ..
+        } = *pose;
+        // A turn of the leg's plane: heading, abduction, then `deg` about the hinge.
+        let plane = facing * DQuat::from_rotation_z(beta.to_radians());
+        let about_hinge =
+            |deg: f64| plane * hinge * DQuat::from_rotation_x(deg.to_radians()) * hinge.inverse();
+        // The thigh in the leg's sagittal plane, which faces the foot's heading.
+        let thigh_frame = about_hinge(thigh);
+        self.issued.turn_to(sim, leg.hip, &[], thigh_frame)?;
+        let d = knee - about_x(sim, leg.knee);
         self.issue(sim, Request::bend(leg.knee, Axis::X, d))?;
+        if self.plan.placed {
+            // The foot tilts with the leg's plane: its joints turn about the hinge only.
+            self.issued
+                .turn_to(sim, leg.ankle, &[], about_hinge(pose.foot))?;
+            if let Some(ball) = leg.ball {
+                self.issued
+                    .turn_to(sim, ball, &[], about_hinge(pose.toes))?;
+            }
+            return Ok(());
+        }
         let ankle_axes = sim.figure().axes[leg.ankle as usize];
         // In the leg's plane only x turns (and a roll left from an abduction goes);
         // otherwise the foot's pitch in its own plane, decomposed in the ankle's axes.
         let ankle = if beta == 0.0 {
             let mut a = [0.0; 3];
             if let Some(slot) = ankle_axes.iter().position(|d| d.axis == Axis::X) {
-                a[slot] = plan.foot - (thigh + knee);
+                a[slot] = pose.foot - (thigh + knee);
             }
             a
         } else {
             let shank = thigh_frame * DQuat::from_rotation_x(knee.to_radians());
-            let foot = facing * DQuat::from_rotation_x(plan.foot.to_radians());
+            let foot = facing * DQuat::from_rotation_x(pose.foot.to_radians());
             let mut previous = [0.0; 3];
             previous[..ankle_axes.len()].copy_from_slice(sim.angles(leg.ankle));
             rotation::decompose(shank.inverse() * foot, &ankle_axes, previous).angles
@@ -189,7 +254,7 @@ impl Walk {
             self.issue(sim, Request::bend(leg.ankle, decl.axis, d))?;
         }
         if let Some(ball) = leg.ball {
-            let d = (plan.toes - plan.foot) - sim.angles(ball)[0];
+            let d = (pose.toes - pose.foot) - about_x(sim, ball);
             self.issue(sim, Request::bend(ball, Axis::X, d))?;
         }
         Ok(())
@@ -197,6 +262,9 @@ impl Walk {
 
     /// Frame `frame` (0-based) of the walk's frames.
     pub fn step(&mut self, sim: &mut Processor, frame: u32) -> Result<(), (Request, Refusal)> {
+        if self.plan.placed {
+            return self.step_placed(sim, frame);
+        }
         let t = f64::from(frame + 1) * self.plan.duration / f64::from(self.frames.max(1));
         self.now = t;
         let height = self.plan.height(t);
@@ -230,7 +298,7 @@ impl Walk {
             let plan = feet[p];
             let g = &self.plan.geometry[p];
             let hip = self.plan.hip_target(p, t, height);
-            let knee_now = sim.angles(leg.knee)[0];
+            let knee_now = about_x(sim, leg.knee);
             let (thigh, knee) = g.solve(sagittal(plan.heading, plan.ankle - hip), knee_now, true);
             // The pivots below are about `body`'s x, the global x: they work in the stance
             // foot's plane only while the foot points along +z. So the whole figure first
@@ -240,8 +308,8 @@ impl Walk {
             // Pitches are of the segment *from* the hip down: the ankle-to-hip chain is the
             // same rotations.
             let shank = thigh + knee;
-            let about_x = |sim: &Processor, j: JointId| pitch(sim.pose().frames[j as usize]);
-            let foot_now = about_x(sim, leg.ankle);
+            let pitch_of = |sim: &Processor, j: JointId| pitch(sim.pose().frames[j as usize]);
+            let foot_now = pitch_of(sim, leg.ankle);
             let support = match plan.support {
                 Some(Support::Heel) => leg.heel,
                 Some(Support::Ball) => leg.ball,
@@ -265,9 +333,9 @@ impl Walk {
                     Request::pivot(body, &[s], Axis::X, plan.foot - foot_now),
                 )?;
             }
-            let d = shank - about_x(sim, leg.knee);
+            let d = shank - pitch_of(sim, leg.knee);
             self.issue(sim, Request::pivot(body, &[leg.ankle], Axis::X, d))?;
-            let d = thigh - about_x(sim, leg.hip);
+            let d = thigh - pitch_of(sim, leg.hip);
             self.issue(sim, Request::pivot(body, &[leg.knee], Axis::X, d))?;
             let b = sim.angles(body)[0];
             self.issue(sim, Request::pivot(body, &[leg.hip], Axis::X, -b))?;
@@ -313,20 +381,58 @@ impl Walk {
             }
         }
         // 4. Arms, opposite to the legs.
-        if let Some(arms) = self.plan.gait.arms {
-            let w = self.plan.weight(t);
-            let psi = (t - self.plan.strikes[0]) / self.plan.cycle;
-            let c = (2.0 * std::f64::consts::PI * psi).cos();
-            // At the right heel strike (psi 0) the left arm is forward (flexion, x −).
-            for (side, &(shoulder, elbow)) in arms.iter().enumerate() {
-                let s = if side == 0 { -c } else { c };
-                let target = w * ARM_SWING * s;
-                let d = target - sim.angles(shoulder)[0];
-                self.issue(sim, Request::bend(shoulder, Axis::X, d))?;
-                let flex = -w * (ELBOW_FLEXION + 0.5 * ELBOW_FLEXION * (1.0 - s));
-                let d = flex - sim.angles(elbow)[0];
-                self.issue(sim, Request::bend(elbow, Axis::X, d))?;
-            }
+        self.swing_arms(sim, t)
+    }
+
+    /// A placed walk's frame (`Plan::placed`): the whole figure moved rigidly to put the
+    /// trunk where the plan says, the pelvis turned (when it is a joint below the top
+    /// node), every leg placed from its hip, the arms swung.
+    fn step_placed(&mut self, sim: &mut Processor, frame: u32) -> Result<(), (Request, Refusal)> {
+        let t = f64::from(frame + 1) * self.plan.duration / f64::from(self.frames.max(1));
+        self.now = t;
+        let height = self.plan.height(t);
+        let (position, turn) = self.plan.top_pose(t, height);
+        let body = self.body;
+        let frame0 = sim.initial_pose().frames[body as usize];
+        self.issued
+            .move_top_to(sim, self.leaf, position, turn * frame0)?;
+        if let Some(pelvis) = self.plan.gait.pelvis.filter(|&p| p != body) {
+            let yaw = DQuat::from_rotation_y(self.plan.trunk(t).yaw.to_radians());
+            let delta = yaw * self.plan.pelvis_rotation(t);
+            self.issued.turn_to(sim, pelvis, &[], delta)?;
+        }
+        for i in 0..self.plan.gait.legs.len() {
+            let foot = self.plan.foot(i, t);
+            self.place(sim, i, foot, t, Some(foot.ankle))?;
+        }
+        self.swing_arms(sim, t)
+    }
+
+    /// The arms swing opposite to the legs: the shoulders about x, the elbows flexed the
+    /// way their ranges reach further (the human's −, an imported CMU figure's +).
+    fn swing_arms(&mut self, sim: &mut Processor, t: f64) -> Result<(), (Request, Refusal)> {
+        let Some(arms) = self.plan.gait.arms else {
+            return Ok(());
+        };
+        let w = self.plan.weight(t);
+        let psi = (t - self.plan.strikes[0]) / self.plan.cycle;
+        let c = (2.0 * std::f64::consts::PI * psi).cos();
+        // At the right heel strike (psi 0) the left arm is forward (flexion, x −).
+        for (side, &(shoulder, elbow)) in arms.iter().enumerate() {
+            let s = if side == 0 { -c } else { c };
+            let target = w * ARM_SWING * s;
+            let d = target - about_x(sim, shoulder);
+            self.issue(sim, Request::bend(shoulder, Axis::X, d))?;
+            let flexion = match sim.figure().axes[elbow as usize]
+                .get(Axis::X)
+                .map(|d| d.range)
+            {
+                Some(AngleRange::Limited { min, max }) if max > -min => 1.0,
+                _ => -1.0,
+            };
+            let flex = flexion * w * (ELBOW_FLEXION + 0.5 * ELBOW_FLEXION * (1.0 - s));
+            let d = flex - about_x(sim, elbow);
+            self.issue(sim, Request::bend(elbow, Axis::X, d))?;
         }
         Ok(())
     }
@@ -338,11 +444,11 @@ impl MotorRun for Walk {
     }
 
     fn shortfall(&self) -> Option<(String, Limit)> {
-        let limit = self.limit?;
+        let limit = self.issued.limit?;
         Some((
             format!(
                 "the walk asked for more than the figure's ranges allow {}",
-                skel_diagnostics::count(self.shortened, "time")
+                skel_diagnostics::count(self.issued.shortened, "time")
             ),
             limit,
         ))

@@ -2,7 +2,7 @@
 //! flat, ball, toe) and swing (the ankle's path, the ankle's and the toes' angles, the
 //! clearance), and which stance leg carries the body.
 
-use super::geometry::{ankle_range, rot3, sagittal, smooth};
+use super::geometry::{ankle_range, smooth};
 use super::plan::*;
 use glam::DVec3;
 use skel_model::{Figure, JointId};
@@ -75,11 +75,10 @@ impl Plan {
         let lift = self.duty;
         let roll = l.ball.is_some() && l.toe.is_some();
         if psi < FOOT_FLAT && !first {
-            let Some(heel) = l.heel else { return flat };
+            let Some(heel0) = g.heel0 else { return flat };
             let f = FOOT_AT_HEEL_STRIKE * (1.0 - smooth(psi / FOOT_FLAT));
-            let heel0 = self.pos0(heel);
             return FootPlan {
-                ankle: heel0 + shift - rot3(f, heel0 - g.ankle0),
+                ankle: heel0 + shift - g.pitch(f, heel0 - g.ankle0),
                 foot: f,
                 toes: f,
                 support: Some(Support::Heel),
@@ -95,7 +94,7 @@ impl Plan {
         if psi < toe_roll {
             let f = FOOT_AT_TOE_ROLL * smooth((psi - HEEL_OFF) / (toe_roll - HEEL_OFF));
             return FootPlan {
-                ankle: ball0 + shift - rot3(f, ball0 - g.ankle0),
+                ankle: ball0 + shift - g.pitch(f, ball0 - g.ankle0),
                 foot: f,
                 toes: 0.0,
                 support: Some(Support::Ball),
@@ -105,9 +104,9 @@ impl Plan {
         let s = ((psi - toe_roll) / (lift - toe_roll)).min(1.0);
         let f = FOOT_AT_TOE_ROLL + (FOOT_AT_TOE_OFF - FOOT_AT_TOE_ROLL) * s;
         let toes = f - FOOT_AT_TOE_ROLL;
-        let ball = toe0 + shift - rot3(toes, toe0 - ball0);
+        let ball = toe0 + shift - g.pitch(toes, toe0 - ball0);
         FootPlan {
-            ankle: ball - rot3(f, ball0 - g.ankle0),
+            ankle: ball - g.pitch(f, ball0 - g.ankle0),
             foot: f,
             toes,
             support: Some(Support::Toe),
@@ -194,10 +193,10 @@ impl Plan {
         g.foot.iter().map(move |&(_, p0, carried)| {
             if carried {
                 let b0 = g.ball0.expect("carried by a ball");
-                let ball = ankle + rot3(foot, b0 - g.ankle0);
-                (ball + rot3(toes, p0 - b0)).y
+                let ball = ankle + g.pitch(foot, b0 - g.ankle0);
+                (ball + g.pitch(toes, p0 - b0)).y
             } else {
-                (ankle + rot3(foot, p0 - g.ankle0)).y
+                (ankle + g.pitch(foot, p0 - g.ankle0)).y
             }
         })
     }
@@ -211,7 +210,7 @@ impl Plan {
         let angle_at = |time: f64, plan: FootPlan| {
             let g = &self.geometry[leg];
             let hip = self.hip_target(leg, time, self.height(time));
-            let (thigh, knee) = g.solve(sagittal(plan.heading, plan.ankle - hip), 0.0, false);
+            let (thigh, knee) = g.solve(g.sagittal(plan.heading, plan.ankle - hip), 0.0, false);
             plan.foot - thigh - knee
         };
         let before = self.foot(leg, s.lift - 1e-9);

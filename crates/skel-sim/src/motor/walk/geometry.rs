@@ -27,9 +27,56 @@ pub(super) struct Geometry {
     /// position, and whether it is carried by the ball of the foot.
     pub(super) foot: Vec<(JointId, DVec3, bool)>,
     pub(super) ball0: Option<DVec3>,
+    /// The heel's initial place: the heel joint's, or a point made from the foot
+    /// (`roles::made_heel`) for a foot that rolls without one; None for a flat foot.
+    pub(super) heel0: Option<DVec3>,
+    /// The leg's own frame: the turn taking the global x to the knee's hinge (its local x
+    /// at rest; the identity for a figure without `axis` clauses). The leg bends in the
+    /// plane across it, as a straight human leg bends in the global y-z plane.
+    pub(super) hinge: DQuat,
+    /// The ankle's offset from the hip along the hinge at rest: how far the leg's plane
+    /// stands off the hip (an imported CMU leg, splayed 20°, has 0).
+    pub(super) plane_x: f64,
 }
 
 impl Geometry {
+    /// `v` (a foot's offset) pitched by `deg` degrees about the leg's hinge: about the
+    /// global x for a leg without `axis` clauses, as [`rot3`].
+    pub(super) fn pitch(&self, deg: f64, v: DVec3) -> DVec3 {
+        self.hinge * rot3(deg, self.hinge.inverse() * v)
+    }
+
+    /// `v` in the leg's plane when the foot heads `heading` degrees: (up, ahead).
+    pub(super) fn sagittal(&self, heading: f64, v: DVec3) -> DVec2 {
+        yz(self.hinge.inverse() * (DQuat::from_rotation_y(-heading.to_radians()) * v))
+    }
+
+    /// The abduction (degrees about the foot's forward axis, `v` in the foot's heading's
+    /// frame: ankle − hip) that brings the ankle into the leg's plane: the hinge turned by
+    /// it has `v`'s component `plane_x` along it. Of the two, the one nearer 0.
+    pub(super) fn abduction(&self, v: DVec3) -> f64 {
+        let n = self.hinge * DVec3::X;
+        // (Rz(β) n) · v = a cos β + b sin β + n.z v.z
+        let a = n.x * v.x + n.y * v.y;
+        let b = n.x * v.y - n.y * v.x;
+        let c = self.plane_x - n.z * v.z;
+        let r = a.hypot(b);
+        if r < 1e-12 {
+            return 0.0;
+        }
+        let phi = b.atan2(a);
+        let spread = (c / r).clamp(-1.0, 1.0).acos();
+        let (p, m) = (
+            wrap((phi + spread).to_degrees()),
+            wrap((phi - spread).to_degrees()),
+        );
+        if p.abs() <= m.abs() {
+            p
+        } else {
+            m
+        }
+    }
+
     /// The thigh's and the shank's lengths, the product of the two, and the knee's angle
     /// at which the leg is as it stands at rest (degrees from the thigh to the shank).
     pub(super) fn lengths(&self) -> (f64, f64, f64, f64) {
@@ -82,10 +129,12 @@ impl Geometry {
 
 /// The ankle's x range, [`RANGE_MARGIN`] inside its bounds (unbounded if free).
 pub(super) fn ankle_range(figure: &Figure, leg: &Leg) -> (f64, f64) {
-    match figure.axes[leg.ankle as usize]
-        .get(Axis::X)
-        .map(|d| d.range)
-    {
+    x_range(figure, leg.ankle)
+}
+
+/// A joint's x range, [`RANGE_MARGIN`] inside its bounds (unbounded if free).
+pub(super) fn x_range(figure: &Figure, joint: JointId) -> (f64, f64) {
+    match figure.axes[joint as usize].get(Axis::X).map(|d| d.range) {
         Some(AngleRange::Limited { min, max }) => {
             (min.min(max) + RANGE_MARGIN, min.max(max) - RANGE_MARGIN)
         }

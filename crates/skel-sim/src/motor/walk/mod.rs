@@ -26,6 +26,13 @@
 //! `Plan::turn_steps`); a supporting leg that does not carry abducts to keep its foot's
 //! place sideways.
 //!
+//! A figure with initial orientations (an imported one: a knee's hinge need not be the
+//! global x), a top node whose first axis is not x, feet over made heels, or a pelvis that
+//! is the top node, is walked *placed* (`Plan::placed`, docs/walking.md): the same plan,
+//! but the trunk is moved by rigid motions of the whole figure (turns of `body` about
+//! itself and about a leaf, `motor::rigid`) and every leg is placed from its hip in its own
+//! frame, each joint's angles decomposed in its own axes.
+//!
 //! The figure's own coordinates give every length: leg segments, foot geometry and the
 //! ground height are measured from the initial pose. Gait timing and amplitudes follow
 //! published data (Boulic, Magnenat-Thalmann and Thalmann 1990 for the stride, cycle and
@@ -47,7 +54,9 @@ use skel_diagnostics::Diagnostic;
 use skel_model::{Axis, Figure, JointId};
 
 /// One leg's joints. `ball`, `toe` and `heel` are optional: a foot without them (the
-/// dragon's) stays flat on the ground while it supports.
+/// dragon's) stays flat on the ground while it supports; a foot with a ball and a toe but
+/// no heel joint (motion capture's `foot toes toes_end`) rolls over a heel point made from
+/// the foot ([`roles::made_heel`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Leg {
     pub hip: JointId,
@@ -86,15 +95,21 @@ pub struct Gait {
 }
 
 /// The left (0) or right (1) leg of a biped, found from the structure: hip knee ankle
-/// ball toe heel.
+/// ball toe heel, the ankle standing for the heel when the foot has no heel joint (the
+/// walk then makes a heel point from the foot).
 fn biped_leg(figure: &Figure, side: usize) -> Result<Vec<JointId>, Box<Diagnostic>> {
     let roles = roles::find(figure);
     let found = roles.walk_legs(figure, "walk")?[side];
     let leg = &found.leg;
     match (leg.ball, leg.toe, leg.heel) {
-        (Some(ball), Some(toe), Some(heel)) => {
-            Ok(vec![leg.hip, leg.knee, leg.ankle, ball, toe, heel])
-        }
+        (Some(ball), Some(toe), heel) => Ok(vec![
+            leg.hip,
+            leg.knee,
+            leg.ankle,
+            ball,
+            toe,
+            heel.unwrap_or(leg.ankle),
+        ]),
         _ => Err(roles.refusal(
             figure,
             "walk",
@@ -116,8 +131,8 @@ fn right_leg(figure: &Figure) -> Result<Vec<JointId>, Box<Diagnostic>> {
     biped_leg(figure, 1)
 }
 
-/// The pelvis found from the structure; none (no rotation or list) when the legs hang from
-/// the top node itself.
+/// The pelvis found from the structure: the legs' nearest common ancestor, the top node
+/// itself when the legs hang from it.
 fn pelvis(figure: &Figure) -> Result<Vec<JointId>, Box<Diagnostic>> {
     Ok(roles::find(figure).pelvis.into_iter().collect())
 }
@@ -144,9 +159,9 @@ pub static WALK: Spec = Spec {
         Param { name: "turn", kind: ParamKind::Number { min: -MAX_TURN, max: MAX_TURN }, default: ParamDefault::Number(0.0), help: "degrees to turn each step, + to the left (0: straight ahead)" },
         Param { name: "to_x", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: ParamDefault::Number(0.0), help: "a target to walk to along an arc: how far to the left of the start (figure units; with to_z, sets steps, stride and turn)" },
         Param { name: "to_z", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: ParamDefault::Number(0.0), help: "a target to walk to along an arc: how far ahead of the start (figure units; to_x 0 to_z 0: no target)" },
-        Param { name: "left", kind: ParamKind::Joints(6), default: ParamDefault::Roles(left_leg), help: "the left leg: hip knee ankle ball toe heel (default: found from the figure's tree and coordinates, as `skelsim walk --roles` shows)" },
+        Param { name: "left", kind: ParamKind::Joints(6), default: ParamDefault::Roles(left_leg), help: "the left leg: hip knee ankle ball toe heel, the ankle again as the heel for a foot without one (a heel point is then made from the foot; default: found from the figure's tree and coordinates, as `skelsim walk --roles` shows)" },
         Param { name: "right", kind: ParamKind::Joints(6), default: ParamDefault::Roles(right_leg), help: "the right leg: hip knee ankle ball toe heel (default: found, as `left`)" },
-        Param { name: "pelvis", kind: ParamKind::Joints(1), default: ParamDefault::Roles(pelvis), help: "the pelvis (rotation and list; default: the legs' nearest common ancestor below the top node, if any)" },
+        Param { name: "pelvis", kind: ParamKind::Joints(1), default: ParamDefault::Roles(pelvis), help: "the pelvis (rotation and list; default: the legs' nearest common ancestor, the top node when the legs hang from it)" },
         Param { name: "arms", kind: ParamKind::Joints(4), default: ParamDefault::Roles(arms), help: "shoulder and elbow, left then right (default: found from the structure; none, no arm swing, without one on each side)" },
     ],
     validate,
@@ -214,7 +229,8 @@ pub fn gait_of(call: &Call) -> Gait {
                 ankle: j[2],
                 ball: Some(j[3]),
                 toe: Some(j[4]),
-                heel: Some(j[5]),
+                // The ankle named as its own heel: the foot has none, one is made.
+                heel: (j[5] != j[2]).then_some(j[5]),
                 group,
             });
         }
@@ -242,14 +258,24 @@ pub fn gait_of(call: &Call) -> Gait {
 
 fn validate(call: &Call, figure: &Figure) -> Result<(), String> {
     let body = figure.root().ok_or("the figure is empty")?;
-    if figure.axes[body as usize].iter().next().map(|d| d.axis) != Some(Axis::X) {
+    let gait = gait_of(call);
+    if plan::placed(figure, &gait) {
+        // The whole figure is moved by turns of `body` about itself and about a leaf.
+        if figure.axes[body as usize].len() < 3 {
+            return Err(format!(
+                "`{}` moves `{}` as a rigid whole by turns about its axes, and it declares {} of the three",
+                call.spec.name,
+                figure.name(body),
+                figure.axes[body as usize].len()
+            ));
+        }
+    } else if figure.axes[body as usize].iter().next().map(|d| d.axis) != Some(Axis::X) {
         return Err(format!(
             "`{}` pivots `{}` about x, which must be its first declared axis",
             call.spec.name,
             figure.name(body)
         ));
     }
-    let gait = gait_of(call);
     if (gait.turn != 0.0 || gait.target.is_some())
         && figure.axes[body as usize].get(Axis::Y).is_none()
     {

@@ -1,7 +1,7 @@
 //! Planning a walk: the schedule of steps (when each foot lifts and lands, and where), the
 //! body's path and height, the turn, and the checks of a plan against the legs' ranges.
 
-use super::geometry::{ankle_range, rot, sagittal, smooth, yz, Geometry, Rigid};
+use super::geometry::{ankle_range, rot, smooth, x_range, yz, Geometry, Rigid};
 use super::Gait;
 use crate::rotation;
 use glam::{DQuat, DVec3};
@@ -176,6 +176,8 @@ pub struct Plan {
     pub duration: f64,
     /// The reference point (pelvis, or the top node) and its height at rest.
     pub(super) reference: DVec3,
+    /// The top node's initial place.
+    pub(super) top0: DVec3,
     pub(super) stand: f64,
     pub(super) base: f64,
     pub(super) amplitude: f64,
@@ -194,6 +196,35 @@ pub struct Plan {
     /// Where each step's foot is set: the straight walk's place carried by this motion
     /// (index 0: the initial stance). See [`Plan::turn_steps`].
     pub(super) transforms: Vec<Rigid>,
+    /// How the walk is driven (see [`placed`]): every leg placed from its hip and the trunk
+    /// moved as a rigid whole, or the paper's support by global pivots.
+    pub placed: bool,
+}
+
+/// Whether a walk must place every leg from its hip and move the trunk as a rigid whole
+/// (docs/walking.md, "Oriented and imported figures"): when a joint it drives has an
+/// initial orientation (an `axis` clause: its hinge need not be the global x, about which
+/// the support pivots of `body` turn), when `body`'s first axis is not x, when a foot
+/// rolls over a made heel (there is no heel joint to pivot about), or when the pelvis is the
+/// top node itself (the legs hang from it: its rotation and its heading are one joint's).
+pub(super) fn placed(figure: &Figure, gait: &Gait) -> bool {
+    let turned = |j: JointId| {
+        let q = DQuat::from_array(figure.orientation(j)).normalize();
+        q.angle_between(DQuat::IDENTITY) > 1e-9
+    };
+    let body = figure.root().unwrap_or(0);
+    let first_x = figure.axes[body as usize].iter().next().map(|d| d.axis) == Some(Axis::X);
+    let made_heel = gait
+        .legs
+        .iter()
+        .any(|l| l.heel.is_none() && l.ball.is_some() && l.toe.is_some());
+    let driven = gait
+        .legs
+        .iter()
+        .flat_map(|l| l.hip..figure.subtree_end[l.hip as usize])
+        .chain(gait.pelvis)
+        .chain([body]);
+    !first_x || made_heel || gait.pelvis == Some(body) || driven.into_iter().any(turned)
 }
 
 impl Plan {
@@ -272,7 +303,7 @@ impl Plan {
                     continue;
                 }
                 let g = &self.geometry[l];
-                let d = sagittal(plan.heading, plan.ankle - self.hip_target(l, t, height));
+                let d = g.sagittal(plan.heading, plan.ankle - self.hip_target(l, t, height));
                 let (thigh, knee) = g.solve(d, knees[l], true);
                 knees[l] = knee;
                 let reached = rot(thigh, g.thigh) + rot(thigh + knee, g.shank);
@@ -283,6 +314,17 @@ impl Plan {
                         figure.name(leg.knee),
                         t,
                         miss
+                    ));
+                }
+                let (lo, hi) = x_range(figure, leg.hip);
+                if thigh < lo || thigh > hi {
+                    return Some(format!(
+                        "`{}` would turn to {}° about x at {:.2} s, outside {}…{}",
+                        figure.name(leg.hip),
+                        number(thigh),
+                        t,
+                        number(lo - RANGE_MARGIN),
+                        number(hi + RANGE_MARGIN)
                     ));
                 }
                 let a = plan.foot - thigh - knee;
@@ -406,6 +448,16 @@ impl Plan {
                 }
             };
             let sign = if -kmin > kmax { -1.0 } else { 1.0 };
+            let n = DQuat::from_array(figure.orientation(leg.knee)).normalize() * DVec3::X;
+            let hinge = DQuat::from_rotation_arc(DVec3::X, n.normalize());
+            let in_leg = |v: DVec3| hinge.inverse() * v;
+            let heel0 = match (leg.heel, leg.toe) {
+                (Some(h), _) => Some(pos(h)),
+                (None, Some(toe)) if leg.ball.is_some() => Some(DVec3::from(
+                    crate::motor::roles::made_heel(figure, leg.ankle, toe),
+                )),
+                _ => None,
+            };
             let ball_range = leg.ball.map(|b| figure.subtree(b));
             let foot = figure
                 .subtree(leg.ankle)
@@ -418,15 +470,19 @@ impl Plan {
             geometry.push(Geometry {
                 hip0,
                 ankle0,
-                thigh: yz(knee0 - hip0),
-                shank: yz(ankle0 - knee0),
+                thigh: yz(in_leg(knee0 - hip0)),
+                shank: yz(in_leg(ankle0 - knee0)),
                 kmin,
                 kmax,
                 sign,
                 foot,
                 ball0: leg.ball.map(pos),
+                heel0,
+                hinge,
+                plane_x: in_leg(ankle0 - hip0).x,
             });
         }
+        let placed = placed(figure, &gait);
         let leg_length = leg_length(figure, &gait).ok_or("the hips are not above the ground")?;
         let stride = if gait.stride > 0.0 {
             gait.stride
@@ -506,6 +562,7 @@ impl Plan {
             duration: Timing { rv, cycle, duty }.duration(steps),
             stand: reference.y,
             reference,
+            top0: pos(figure.root().expect("a figure")),
             base: reference.y,
             // Boulic et al.: vertical oscillation of amplitude 0.015 RV (leg lengths).
             amplitude: 0.015 * rv * leg_length,
@@ -517,6 +574,7 @@ impl Plan {
             turn,
             curvature: turn.to_radians() / stride,
             transforms: vec![Rigid::IDENTITY; steps as usize + 2],
+            placed,
         };
         plan.turn_steps();
         // The height the walk oscillates about: as high as every foot can reach through a
@@ -620,6 +678,26 @@ impl Plan {
         centre + self.pelvis_rotation(t) * (self.geometry[leg].hip0 - r)
     }
 
+    /// Where a placed walk puts the top node at `t` (the reference point at `height`), and
+    /// the global turn of its frame from its initial one: the trunk's heading, and the
+    /// pelvis's rotation and list when the pelvis is the top node itself.
+    pub(super) fn top_pose(&self, t: f64, height: f64) -> (DVec3, DQuat) {
+        let r = self.reference;
+        let trunk = self.trunk(t);
+        let centre = DVec3::new(r.x, height, r.z + self.forward(t));
+        let turn = if self.gait.pelvis == Some(0) {
+            self.pelvis_rotation(t)
+        } else {
+            DQuat::IDENTITY
+        };
+        let top0 = self.top0;
+        let position = trunk.apply(centre + turn * (top0 - r));
+        (
+            position,
+            DQuat::from_rotation_y(trunk.yaw.to_radians()) * turn,
+        )
+    }
+
     /// The trunk's heading at `t`, degrees: the turn of every step, spread over the body's
     /// forward motion.
     pub(super) fn heading(&self, t: f64) -> f64 {
@@ -693,8 +771,17 @@ impl Plan {
             let foot = self.foot(leg, t);
             let hip = self.hip_target(leg, t, 0.0);
             let reach = g.reach() * (1.0 - 2e-4);
-            let dz = sagittal(foot.heading, hip - foot.ankle).y;
-            let up = (reach * reach - dz * dz).max(0.0).sqrt();
+            let up = if self.placed {
+                // The leg abducts to keep its plane through the ankle: its reach across
+                // the hinge is the plane's offset, whatever the direction.
+                let d = hip - foot.ankle;
+                (reach * reach + g.plane_x * g.plane_x - d.x * d.x - d.z * d.z)
+                    .max(0.0)
+                    .sqrt()
+            } else {
+                let dz = g.sagittal(foot.heading, hip - foot.ankle).y;
+                (reach * reach - dz * dz).max(0.0).sqrt()
+            };
             cap = cap.min(foot.ankle.y + up - hip.y);
         }
         cap
