@@ -2,9 +2,9 @@
 //! pivots of `body`, the pelvis by pivots about the primary hip, every other leg and the
 //! arms by local bends. Only [`Processor::bend`] moves the figure.
 
-use super::geometry::{ankle_range, heading_of, pitch, sagittal, smooth, wrap, yz};
+use super::geometry::{ankle_range, heading_of, pitch, sagittal, smooth, wrap, yz, Geometry};
 use super::plan::*;
-use super::Gait;
+use super::{Gait, Leg};
 use crate::motor::rigid::{farthest_leaf, Issuer};
 use crate::motor::MotorRun;
 use crate::processor::{Limit, Processor, Refusal, Request};
@@ -14,7 +14,7 @@ use skel_model::{AngleRange, Axis, JointId};
 
 /// A joint's angle about its x, whatever its place among the joint's declared axes (an
 /// imported joint declares `z y x`).
-fn about_x(sim: &Processor, joint: JointId) -> f64 {
+pub(crate) fn about_x(sim: &Processor, joint: JointId) -> f64 {
     let slot = sim.figure().axes[joint as usize]
         .iter()
         .position(|d| d.axis == Axis::X);
@@ -24,13 +24,57 @@ fn about_x(sim: &Processor, joint: JointId) -> f64 {
 /// A leg's angles in its plane: the foot's heading, the abduction of the plane about it,
 /// the thigh's pitch, the knee's angle, and the foot's and the toes' pitch (degrees).
 #[derive(Clone, Copy, Debug)]
-struct LegPose {
+pub(crate) struct LegPose {
     facing: DQuat,
     beta: f64,
     thigh: f64,
     knee: f64,
     foot: f64,
     toes: f64,
+}
+
+/// Bends a leg of a placed program to `pose` in its own frame (`hinge`: the global x to its
+/// knee's hinge): the thigh by its hip's axes, the knee about its x, the foot and the toes
+/// tilting with the leg's plane (an imported ankle declares no roll), each joint's angles
+/// decomposed in its own axes.
+pub(crate) fn set_placed_leg(
+    issued: &mut Issuer,
+    sim: &mut Processor,
+    leg: &Leg,
+    hinge: DQuat,
+    pose: &LegPose,
+) -> Result<(), (Request, Refusal)> {
+    let plane = pose.facing * DQuat::from_rotation_z(pose.beta.to_radians());
+    let about_hinge =
+        |deg: f64| plane * hinge * DQuat::from_rotation_x(deg.to_radians()) * hinge.inverse();
+    issued.turn_to(sim, leg.hip, &[], about_hinge(pose.thigh))?;
+    let d = pose.knee - about_x(sim, leg.knee);
+    issued.issue(sim, Request::bend(leg.knee, Axis::X, d))?;
+    issued.turn_to(sim, leg.ankle, &[], about_hinge(pose.foot))?;
+    if let Some(ball) = leg.ball {
+        issued.turn_to(sim, ball, &[], about_hinge(pose.toes))?;
+    }
+    Ok(())
+}
+
+/// The pose that keeps a leg's foot flat (as it stood at rest, turned to the heading its
+/// ankle has now) with the ankle at `ankle`, the knee on the branch nearest its angle now.
+pub(crate) fn flat_pose(sim: &Processor, leg: &Leg, g: &Geometry, ankle: DVec3) -> LegPose {
+    let a = leg.ankle as usize;
+    let turned = sim.pose().frames[a] * sim.initial_pose().frames[a].inverse();
+    let facing = DQuat::from_rotation_y(heading_of(turned).to_radians());
+    let v = facing.inverse() * (ankle - sim.position(leg.hip));
+    let beta = g.abduction(v);
+    let in_plane = yz(g.hinge.inverse() * (DQuat::from_rotation_z(-beta.to_radians()) * v));
+    let (thigh, knee) = g.solve(in_plane, about_x(sim, leg.knee), true);
+    LegPose {
+        facing,
+        beta,
+        thigh,
+        knee,
+        foot: 0.0,
+        toes: 0.0,
+    }
 }
 
 /// A walk running on a processor.
@@ -207,6 +251,9 @@ impl Walk {
     ) -> Result<(), (Request, Refusal)> {
         let leg = self.plan.gait.legs[i].clone();
         let hinge = self.plan.geometry[i].hinge;
+        if self.plan.placed {
+            return set_placed_leg(&mut self.issued, sim, &leg, hinge, pose);
+        }
         let LegPose {
             facing,
             beta,
@@ -214,25 +261,13 @@ impl Walk {
             knee,
             ..
         } = *pose;
-        // A turn of the leg's plane: heading, abduction, then `deg` about the hinge.
-        let plane = facing * DQuat::from_rotation_z(beta.to_radians());
-        let about_hinge =
-            |deg: f64| plane * hinge * DQuat::from_rotation_x(deg.to_radians()) * hinge.inverse();
         // The thigh in the leg's sagittal plane, which faces the foot's heading.
-        let thigh_frame = about_hinge(thigh);
+        let thigh_frame = facing
+            * DQuat::from_rotation_z(beta.to_radians())
+            * DQuat::from_rotation_x(thigh.to_radians());
         self.issued.turn_to(sim, leg.hip, &[], thigh_frame)?;
         let d = knee - about_x(sim, leg.knee);
         self.issue(sim, Request::bend(leg.knee, Axis::X, d))?;
-        if self.plan.placed {
-            // The foot tilts with the leg's plane: its joints turn about the hinge only.
-            self.issued
-                .turn_to(sim, leg.ankle, &[], about_hinge(pose.foot))?;
-            if let Some(ball) = leg.ball {
-                self.issued
-                    .turn_to(sim, ball, &[], about_hinge(pose.toes))?;
-            }
-            return Ok(());
-        }
         let ankle_axes = sim.figure().axes[leg.ankle as usize];
         // In the leg's plane only x turns (and a roll left from an abduction goes);
         // otherwise the foot's pitch in its own plane, decomposed in the ankle's axes.

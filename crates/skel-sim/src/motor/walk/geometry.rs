@@ -12,7 +12,7 @@ use skel_model::{AngleRange, Axis, Figure, JointId};
 
 /// A leg's measured geometry.
 #[derive(Clone, Debug)]
-pub(super) struct Geometry {
+pub(crate) struct Geometry {
     /// Initial positions of hip, knee, ankle.
     pub(super) hip0: DVec3,
     pub(super) ankle0: DVec3,
@@ -20,8 +20,8 @@ pub(super) struct Geometry {
     pub(super) thigh: DVec2,
     pub(super) shank: DVec2,
     /// Knee range, and the sign of flexion (+1: the range reaches further above 0).
-    pub(super) kmin: f64,
-    pub(super) kmax: f64,
+    pub(crate) kmin: f64,
+    pub(crate) kmax: f64,
     pub(super) sign: f64,
     /// Every joint of the foot (the ankle's subtree but the ankle) with its initial
     /// position, and whether it is carried by the ball of the foot.
@@ -33,13 +33,87 @@ pub(super) struct Geometry {
     /// The leg's own frame: the turn taking the global x to the knee's hinge (its local x
     /// at rest; the identity for a figure without `axis` clauses). The leg bends in the
     /// plane across it, as a straight human leg bends in the global y-z plane.
-    pub(super) hinge: DQuat,
+    pub(crate) hinge: DQuat,
     /// The ankle's offset from the hip along the hinge at rest: how far the leg's plane
     /// stands off the hip (an imported CMU leg, splayed 20°, has 0).
     pub(super) plane_x: f64,
 }
 
 impl Geometry {
+    /// A leg's geometry from the figure's initial coordinates and orientations, or why it
+    /// has none (its knee declares no x).
+    pub(crate) fn of(figure: &Figure, leg: &Leg) -> Result<Geometry, String> {
+        let pos = |j: JointId| DVec3::from(figure.positions[j as usize]);
+        let (hip0, knee0, ankle0) = (pos(leg.hip), pos(leg.knee), pos(leg.ankle));
+        let (kmin, kmax) = match figure.axes[leg.knee as usize].get(Axis::X).map(|d| d.range) {
+            Some(AngleRange::Limited { min, max }) => (min.min(max), min.max(max)),
+            Some(AngleRange::Free) => (-180.0, 180.0),
+            None => {
+                return Err(format!(
+                    "the knee `{}` does not declare x",
+                    figure.name(leg.knee)
+                ))
+            }
+        };
+        let sign = if -kmin > kmax { -1.0 } else { 1.0 };
+        let n = DQuat::from_array(figure.orientation(leg.knee)).normalize() * DVec3::X;
+        let hinge = DQuat::from_rotation_arc(DVec3::X, n.normalize());
+        let in_leg = |v: DVec3| hinge.inverse() * v;
+        let heel0 = match (leg.heel, leg.toe) {
+            (Some(h), _) => Some(pos(h)),
+            (None, Some(toe)) if leg.ball.is_some() => Some(DVec3::from(
+                crate::motor::roles::made_heel(figure, leg.ankle, toe),
+            )),
+            _ => None,
+        };
+        let ball_range = leg.ball.map(|b| figure.subtree(b));
+        let foot = figure
+            .subtree(leg.ankle)
+            .skip(1)
+            .map(|j| {
+                let carried = ball_range.as_ref().is_some_and(|r| r.contains(&j));
+                (j, pos(j), carried)
+            })
+            .collect();
+        Ok(Geometry {
+            hip0,
+            ankle0,
+            thigh: yz(in_leg(knee0 - hip0)),
+            shank: yz(in_leg(ankle0 - knee0)),
+            kmin,
+            kmax,
+            sign,
+            foot,
+            ball0: leg.ball.map(pos),
+            heel0,
+            hinge,
+            plane_x: in_leg(ankle0 - hip0).x,
+        })
+    }
+
+    /// How far the leg is bent from straight (degrees, the angle between thigh and shank)
+    /// with its hip at `d` from its ankle (hip − ankle), its plane through the ankle.
+    pub(crate) fn bend_at(&self, d: DVec3) -> f64 {
+        let (l1, l2, c, _) = self.lengths();
+        let r2 = d.length_squared() - self.plane_x * self.plane_x;
+        ((r2 - l1 * l1 - l2 * l2) / (2.0 * c))
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees()
+    }
+
+    /// How far the hip must drop straight down from `d` (hip − ankle) for the leg to be
+    /// bent `bend` degrees from straight, and the bend reached (within 0…179°, and the
+    /// hip above the ankle).
+    pub(crate) fn drop_for(&self, d: DVec3, bend: f64) -> (f64, f64) {
+        let (l1, l2, c, _) = self.lengths();
+        let bend = bend.clamp(0.0, 179.0);
+        let r2 = l1 * l1 + l2 * l2 + 2.0 * c * bend.to_radians().cos();
+        let across = d.x * d.x + d.z * d.z - self.plane_x * self.plane_x;
+        let up = (r2 - across).max(0.0).sqrt();
+        (d.y - up, self.bend_at(DVec3::new(d.x, up, d.z)))
+    }
+
     /// `v` (a foot's offset) pitched by `deg` degrees about the leg's hinge: about the
     /// global x for a leg without `axis` clauses, as [`rot3`].
     pub(super) fn pitch(&self, deg: f64, v: DVec3) -> DVec3 {

@@ -45,6 +45,8 @@ mod geometry;
 mod plan;
 
 pub use drive::Walk;
+pub(crate) use drive::{about_x, flat_pose, set_placed_leg};
+pub(crate) use geometry::Geometry;
 pub use plan::Plan;
 
 use crate::motor::{roles, Call, MotorRun, Param, ParamDefault, ParamKind, Spec};

@@ -1,12 +1,12 @@
 //! Planning a walk: the schedule of steps (when each foot lifts and lands, and where), the
 //! body's path and height, the turn, and the checks of a plan against the legs' ranges.
 
-use super::geometry::{ankle_range, rot, smooth, x_range, yz, Geometry, Rigid};
+use super::geometry::{ankle_range, rot, smooth, x_range, Geometry, Rigid};
 use super::Gait;
 use crate::rotation;
 use glam::{DQuat, DVec3};
 use skel_diagnostics::number;
-use skel_model::{AngleRange, Axis, Figure, JointId};
+use skel_model::{Axis, Figure, JointId};
 
 /// Foot pitch (degrees, + turns the toes down) at the events of stance, and the phases of
 /// the gait cycle (fractions of it, heel strike at 0) at which they happen.
@@ -434,54 +434,11 @@ impl Plan {
             .iter()
             .map(|p| p[1])
             .fold(f64::INFINITY, f64::min);
-        let mut geometry = Vec::new();
-        for leg in &gait.legs {
-            let (hip0, knee0, ankle0) = (pos(leg.hip), pos(leg.knee), pos(leg.ankle));
-            let (kmin, kmax) = match figure.axes[leg.knee as usize].get(Axis::X).map(|d| d.range) {
-                Some(AngleRange::Limited { min, max }) => (min.min(max), min.max(max)),
-                Some(AngleRange::Free) => (-180.0, 180.0),
-                None => {
-                    return Err(format!(
-                        "the knee `{}` does not declare x",
-                        figure.name(leg.knee)
-                    ))
-                }
-            };
-            let sign = if -kmin > kmax { -1.0 } else { 1.0 };
-            let n = DQuat::from_array(figure.orientation(leg.knee)).normalize() * DVec3::X;
-            let hinge = DQuat::from_rotation_arc(DVec3::X, n.normalize());
-            let in_leg = |v: DVec3| hinge.inverse() * v;
-            let heel0 = match (leg.heel, leg.toe) {
-                (Some(h), _) => Some(pos(h)),
-                (None, Some(toe)) if leg.ball.is_some() => Some(DVec3::from(
-                    crate::motor::roles::made_heel(figure, leg.ankle, toe),
-                )),
-                _ => None,
-            };
-            let ball_range = leg.ball.map(|b| figure.subtree(b));
-            let foot = figure
-                .subtree(leg.ankle)
-                .skip(1)
-                .map(|j| {
-                    let carried = ball_range.as_ref().is_some_and(|r| r.contains(&j));
-                    (j, pos(j), carried)
-                })
-                .collect();
-            geometry.push(Geometry {
-                hip0,
-                ankle0,
-                thigh: yz(in_leg(knee0 - hip0)),
-                shank: yz(in_leg(ankle0 - knee0)),
-                kmin,
-                kmax,
-                sign,
-                foot,
-                ball0: leg.ball.map(pos),
-                heel0,
-                hinge,
-                plane_x: in_leg(ankle0 - hip0).x,
-            });
-        }
+        let geometry = gait
+            .legs
+            .iter()
+            .map(|leg| Geometry::of(figure, leg))
+            .collect::<Result<Vec<_>, _>>()?;
         let placed = placed(figure, &gait);
         let leg_length = leg_length(figure, &gait).ok_or("the hips are not above the ground")?;
         let stride = if gait.stride > 0.0 {
