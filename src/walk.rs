@@ -25,6 +25,8 @@ pub struct WalkCommand {
     pub steps: u32,
     pub stride: Option<f64>,
     pub cadence: Option<f64>,
+    /// Figure units a second (sets stride and cadence).
+    pub speed: Option<f64>,
     pub fps: f64,
     /// Frames in all (stretches the walk's timing to fit), as the paper's 88.
     pub frames: Option<u32>,
@@ -45,6 +47,9 @@ pub fn script(command: &WalkCommand, program: &str) -> String {
     let mut s = format!("{program} steps {} fps {}", command.steps, command.fps);
     if let Some(v) = command.stride {
         s.push_str(&format!(" stride {v}"));
+    }
+    if let Some(v) = command.speed {
+        s.push_str(&format!(" speed {v}"));
     }
     if let Some(v) = command.cadence {
         s.push_str(&format!(" cadence {v}"));

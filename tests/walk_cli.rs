@@ -360,6 +360,36 @@ fn a_figure_without_two_or_six_legs_is_refused_in_its_own_files() {
     );
 }
 
+/// `--speed` walks at a speed (Boulic et al. 1990), and a speed outside the model's range is
+/// refused with the range, before anything is written (exit 1).
+#[test]
+fn speed_sets_the_walk_and_is_refused_outside_the_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("walk.json");
+    let frames = walk(Path::new("human"), &["--speed", "1.1", "--strict"], &out);
+    let pelvis = frames
+        .joints
+        .iter()
+        .position(|j| j.name == "pelvis")
+        .unwrap();
+    let z = frames.frames.last().unwrap().positions[pelvis][2];
+    // 8 steps of 1.346 √(1.1 / 0.92) × 0.92 / 2 = 0.677 m.
+    assert!(
+        (z / (8.0 * 0.677) - 1.0).abs() < 0.05,
+        "pelvis ends at z {z}"
+    );
+    let fast = dir.path().join("fast.json");
+    let output = skelsim()
+        .args(["walk", "human", "--speed", "9", "-o"])
+        .arg(&fast)
+        .output()
+        .unwrap();
+    let stderr = stderr_of(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("speeds above 0 and up to 2.76"), "{stderr}");
+    assert!(!fast.exists());
+}
+
 /// CMU subject 11 imported (`skelsim import`) at `scale`, into `dir`: its `.skel`.
 fn import_cmu(dir: &Path, scale: f64) -> PathBuf {
     skelsim()

@@ -218,6 +218,11 @@ enum Command {
         /// Steps per minute (default from the stride, Boulic et al. 1990).
         #[arg(long)]
         cadence: Option<f64>,
+        /// Speed in the figure's units a second, above 0: sets the stride and the cadence
+        /// (Boulic et al. 1990, up to 3 leg lengths a second). Not with --stride or
+        /// --cadence.
+        #[arg(long, value_parser = parse_positive, conflicts_with_all = ["stride", "cadence"])]
+        speed: Option<f64>,
         /// Frames per second.
         #[arg(long, default_value_t = 30.0, value_parser = parse_fps)]
         fps: f64,
@@ -668,6 +673,7 @@ fn main() {
             steps,
             stride,
             cadence,
+            speed,
             fps,
             frames,
             turn,
@@ -686,6 +692,7 @@ fn main() {
                 steps,
                 stride,
                 cadence,
+                speed,
                 fps,
                 frames,
                 turn,

@@ -14,18 +14,7 @@ use skel_sim::{check_moves, run_program, Pose, Processor, RunOptions, ScriptOpti
 
 /// Runs a script on the human: its frames and diagnostics.
 fn run(script: &str, strict: bool) -> (Processor, Vec<Pose>, Vec<skel_diagnostics::Diagnostic>) {
-    let mut sim = human();
-    let (program, mut diagnostics) =
-        check_moves(script, FileId(2), sim.figure(), ScriptOptions::default());
-    assert!(diagnostics.is_empty(), "{diagnostics:?}");
-    let mut frames: Vec<Pose> = Vec::new();
-    let options = RunOptions {
-        strict,
-        initial_frame: true,
-    };
-    diagnostics = run_program(&program, &mut sim, options, &mut frames, &mut |_, _| {}).unwrap();
-    assert_eq!(frames.len() as u64, program.frames);
-    (sim, frames, diagnostics)
+    run_on(human(), script, strict)
 }
 
 const FOOT: &[&str] = &[
@@ -170,21 +159,24 @@ fn down_and_up_again_returns_to_the_initial_pose() {
 const DOG_SKEL: &str = include_str!("../../../tests/fixtures/figures/dog.skel");
 const DOG_COORDS: &str = include_str!("../../../tests/fixtures/figures/dog.coords");
 
-/// Runs `script` with `strict` on `sim`: the frames and what the run reported.
+/// Runs `script` on `sim`: the frames (one per frame the program makes) and what the run
+/// reported.
 fn run_on(
     mut sim: Processor,
     script: &str,
+    strict: bool,
 ) -> (Processor, Vec<Pose>, Vec<skel_diagnostics::Diagnostic>) {
     let (program, diagnostics) =
         check_moves(script, FileId(2), sim.figure(), ScriptOptions::default());
     assert!(diagnostics.is_empty(), "{diagnostics:?}");
     let mut frames: Vec<Pose> = Vec::new();
     let options = RunOptions {
-        strict: true,
+        strict,
         initial_frame: true,
     };
     let diagnostics =
         run_program(&program, &mut sim, options, &mut frames, &mut |_, _| {}).unwrap();
+    assert_eq!(frames.len() as u64, program.frames);
     (sim, frames, diagnostics)
 }
 
@@ -207,7 +199,7 @@ fn the_way_the_knees_bend_is_the_way_that_lowers_the_body_not_the_range() {
     let dog = Processor::new(figure(DOG_SKEL, DOG_COORDS)).unwrap();
     let script =
         "kneebend depth 20 ankles l_hock r_hock knees l_stifle r_stifle hips l_hip r_hip over 10\n";
-    let (sim, frames, diagnostics) = run_on(dog, script);
+    let (sim, frames, diagnostics) = run_on(dog, script, true);
     assert!(diagnostics.is_empty(), "{diagnostics:?}");
     let hips = ["l_hip", "r_hip"];
     let heights: Vec<f64> = frames.iter().map(|p| mean_height(&sim, p, &hips)).collect();
@@ -263,7 +255,8 @@ fn kneebend_lowers_every_figure_and_keeps_every_foot_on_the_ground() {
         let feet: Vec<usize> = (1..initial.positions.len())
             .filter(|&j| initial.positions[j].y <= ground + 0.02 * size)
             .collect();
-        let (sim, frames, diagnostics) = run_on(sim, &format!("kneebend depth {depth} over 10\n"));
+        let (sim, frames, diagnostics) =
+            run_on(sim, &format!("kneebend depth {depth} over 10\n"), true);
         assert!(diagnostics.is_empty(), "{label}: {diagnostics:?}");
         let t = id(&sim, trunk) as usize;
         let heights: Vec<f64> = frames.iter().map(|p| p.positions[t].y).collect();
@@ -307,7 +300,7 @@ fn kneebend_lowers_every_figure_and_keeps_every_foot_on_the_ground() {
 #[test]
 fn a_bend_a_foot_cannot_follow_stops_and_says_so() {
     let dog = Processor::new(figure(DOG_SKEL, DOG_COORDS)).unwrap();
-    let (sim, frames, diagnostics) = run_on(dog, "kneebend depth 30 lean 10 over 10\n");
+    let (sim, frames, diagnostics) = run_on(dog, "kneebend depth 30 lean 10 over 10\n", true);
     assert_eq!(diagnostics.len(), 1, "{diagnostics:?}");
     let d = &diagnostics[0];
     assert_eq!(

@@ -231,6 +231,58 @@ fn figures_with_initial_orientations_walk() {
     check_tripod_of(turned_dragon, "tripod steps 6\n");
 }
 
+/// `walk speed V` (issue 15, item 4), measured from the frames: over the steady strides
+/// (the left heel's second to fourth touchdowns) the pelvis goes forward at V within 3%,
+/// and the cycle lasts Boulic et al.'s Dc = 1.346 √RV / RV seconds (RV = V / the leg
+/// length) within 3% (the touchdowns are whole frames).
+#[test]
+fn the_human_walks_at_the_speed_asked() {
+    let human = human();
+    let ground = human
+        .initial_pose()
+        .positions
+        .iter()
+        .map(|p| p.y)
+        .fold(f64::INFINITY, f64::min);
+    let leg = pos(&human, "l_hip").y - ground;
+    for speed in [0.8, 1.0, 1.1] {
+        let (sim, frames) = run(human.clone(), &format!("walk steps 10 speed {speed}\n"));
+        let touchdowns = touchdowns(&frames, id(&sim, "l_heel") as usize, 1e-3);
+        let (a, b) = (touchdowns[1], touchdowns[3]);
+        let pelvis = id(&sim, "pelvis") as usize;
+        let seconds = (b - a) as f64 / 30.0;
+        let measured = (frames[b].positions[pelvis].z - frames[a].positions[pelvis].z) / seconds;
+        let rv = speed / leg;
+        let cycle = 1.346 * rv.sqrt() / rv;
+        eprintln!(
+            "speed {speed}: measured {measured:.4}; cycle {:.3} s of Boulic's {cycle:.3}",
+            seconds / 2.0
+        );
+        assert!(
+            (measured / speed - 1.0).abs() < 0.03,
+            "{measured} for {speed}"
+        );
+        assert!(
+            (seconds / 2.0 / cycle - 1.0).abs() < 0.03,
+            "{seconds} for {cycle}"
+        );
+    }
+    // Outside the model's range (RV ≤ 3: 2.76 m/s for the human), and past the legs.
+    let message = refused(&human, "walk speed 3\n");
+    assert!(
+        message.contains("from 0 to 3: speeds above 0 and up to 2.76"),
+        "{message}"
+    );
+    let message = refused(&human, "walk speed 2.5\n");
+    assert!(message.contains("more than the legs allow"), "{message}");
+    assert!(
+        message.contains("the fastest that fits is about"),
+        "{message}"
+    );
+    let message = refused(&human, "walk speed 1 stride 0.7\n");
+    assert!(message.contains("not both"), "{message}");
+}
+
 #[test]
 fn the_human_walks_at_default_parameters() {
     let (sim, frames) = run(human(), "walk\n");

@@ -70,11 +70,15 @@ fn leg_joints(
     joint: fn(&Leg) -> JointId,
 ) -> Result<Vec<JointId>, Box<Diagnostic>> {
     let roles = super::roles::find(figure);
-    if roles.legs.is_empty() {
+    // A knee bend lowers a figure that stands: on two legs or more.
+    if roles.legs.len() < 2 {
         return Err(roles.refusal(
             figure,
             "kneebend",
-            format!("`kneebend` bends legs: {}", roles.found(figure)),
+            format!(
+                "`kneebend` bends the legs of a figure that stands on two or more: {}",
+                roles.found(figure)
+            ),
         ));
     }
     Ok(roles.legs.iter().map(|l| joint(&l.leg)).collect())

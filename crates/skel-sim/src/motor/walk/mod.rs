@@ -83,6 +83,9 @@ pub struct Gait {
     pub distance: f64,
     /// Step length, figure units (0: 0.76 × the leg length; see docs).
     pub stride: f64,
+    /// Figure units per second (0: from the stride): sets the stride and the cadence by
+    /// Boulic et al.'s relations (`plan::stride_for_speed`).
+    pub speed: f64,
     /// Steps per minute (0: from the stride, by Boulic et al.'s law).
     pub cadence: f64,
     pub fps: f64,
@@ -157,6 +160,7 @@ pub static WALK: Spec = Spec {
         Param { name: "distance", kind: ParamKind::Number { min: 0.0, max: 1.0e6 }, default: ParamDefault::Number(0.0), help: "how far to walk instead (figure units; 0: use steps)" },
         Param { name: "stride", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: ParamDefault::Number(0.0), help: "step length (0: 0.76 × the leg length, or the longest below it that the ankles' ranges allow)" },
         Param { name: "cadence", kind: ParamKind::Number { min: 0.0, max: 400.0 }, default: ParamDefault::Number(0.0), help: "steps per minute (0: from the stride, Boulic et al. 1990)" },
+        Param { name: "speed", kind: ParamKind::Number { min: 0.0, max: 1.0e4 }, default: ParamDefault::Number(0.0), help: "figure units per second (0: from the stride); sets the stride and the cadence by Boulic et al. 1990, for speeds up to 3 leg lengths a second" },
         Param { name: "fps", kind: ParamKind::Number { min: 1.0, max: 1000.0 }, default: ParamDefault::Number(30.0), help: "frames per second" },
         Param { name: "turn", kind: ParamKind::Number { min: -MAX_TURN, max: MAX_TURN }, default: ParamDefault::Number(0.0), help: "degrees to turn each step, + to the left (0: straight ahead)" },
         Param { name: "to_x", kind: ParamKind::Number { min: -1.0e6, max: 1.0e6 }, default: ParamDefault::Number(0.0), help: "a target to walk to along an arc: how far to the left of the start (figure units; with to_z, sets steps, stride and turn)" },
@@ -216,6 +220,7 @@ pub fn gait_of(call: &Call) -> Gait {
         steps: n("steps") as u32,
         distance: n("distance"),
         stride: n("stride"),
+        speed: turning("speed"),
         cadence: n("cadence"),
         fps: n("fps"),
         frames: (call.frames > 1).then_some(call.frames),
@@ -261,6 +266,12 @@ pub fn gait_of(call: &Call) -> Gait {
 fn validate(call: &Call, figure: &Figure) -> Result<(), String> {
     let body = figure.root().ok_or("the figure is empty")?;
     let gait = gait_of(call);
+    if gait.speed > 0.0 && (gait.stride > 0.0 || gait.cadence > 0.0) {
+        return Err(format!(
+            "`{}` takes `speed`, which sets the stride and the cadence, or `stride` and `cadence`, not both",
+            call.spec.name
+        ));
+    }
     if plan::placed(figure, &gait) {
         // The whole figure is moved by turns of `body` about itself and about a leaf.
         if figure.axes[body as usize].len() < 3 {

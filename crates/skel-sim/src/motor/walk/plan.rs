@@ -1,7 +1,7 @@
 //! Planning a walk: the schedule of steps (when each foot lifts and lands, and where), the
 //! body's path and height, the turn, and the checks of a plan against the legs' ranges.
 
-use super::geometry::{ankle_range, rot, smooth, x_range, Geometry, Rigid};
+use super::geometry::{rot, smooth, x_range, Geometry, Rigid};
 use super::Gait;
 use crate::rotation;
 use glam::{DQuat, DVec3};
@@ -31,6 +31,22 @@ pub(super) const MAX_TARGET_ANGLE: f64 = 60.0;
 pub(super) const MAX_STEPS: u32 = 10_000;
 /// The default step length, in leg lengths (shrunk if the legs' ranges need it).
 pub(super) const DEFAULT_STRIDE: f64 = 0.76;
+/// Boulic et al. 1990: the relative length of a cycle (two steps) is 1.346 √RV, RV the
+/// speed in leg lengths a second, for RV up to 3.
+pub(super) const BOULIC_LENGTH: f64 = 1.346;
+pub(super) const BOULIC_MAX_RV: f64 = 3.0;
+
+/// The step length for a speed (figure units a second) by Boulic et al.'s relations: a
+/// cycle of 1.346 √RV leg lengths, two steps.
+pub(super) fn stride_for_speed(speed: f64, leg_length: f64) -> f64 {
+    BOULIC_LENGTH * (speed / leg_length).sqrt() * leg_length / 2.0
+}
+
+/// The speed (figure units a second) of a step length, the inverse of
+/// [`stride_for_speed`].
+fn speed_for_stride(stride: f64, leg_length: f64) -> f64 {
+    (2.0 * stride / leg_length / BOULIC_LENGTH).powi(2) * leg_length
+}
 
 /// The highest hip's height above the ground at rest (the lowest joint), if it is above.
 fn leg_length(figure: &Figure, gait: &Gait) -> Option<f64> {
@@ -90,7 +106,9 @@ pub fn fewest_frames(figure: &Figure, gait: &Gait) -> u64 {
     let Some(leg_length) = leg_length(figure, gait) else {
         return 0;
     };
-    let stride = if gait.stride > 0.0 {
+    let stride = if gait.speed > 0.0 {
+        stride_for_speed(gait.speed, leg_length)
+    } else if gait.stride > 0.0 {
         gait.stride
     } else {
         DEFAULT_STRIDE * leg_length
@@ -232,6 +250,9 @@ impl Plan {
     /// `Plan::range_fault`); the default is the longest of 0.76 × the leg length, shrunk
     /// by 5% at a time, whose planned stances fit them.
     pub fn new(figure: &Figure, gait: Gait) -> Result<Plan, String> {
+        if gait.speed > 0.0 {
+            return Plan::at_speed(figure, gait);
+        }
         if gait.stride > 0.0 {
             let plan = Plan::build(figure, gait)?;
             return match plan.range_fault(figure) {
@@ -258,6 +279,39 @@ impl Plan {
             None => Err(format!(
                 "no stride fits the legs' ranges: at {}, {first}",
                 number(plan.stride)
+            )),
+        }
+    }
+
+    /// A walk at the gait's speed: the stride (and so the cadence) Boulic et al.'s
+    /// relations give it, which must fit the legs' ranges; refused outside the relations'
+    /// range, RV ≤ 3 leg lengths a second.
+    fn at_speed(figure: &Figure, gait: Gait) -> Result<Plan, String> {
+        let leg = leg_length(figure, &gait).ok_or("the hips are not above the ground")?;
+        let rv = gait.speed / leg;
+        if rv > BOULIC_MAX_RV {
+            return Err(format!(
+                "a speed of {} is {} leg lengths a second (the highest hip is {} above the ground); Boulic et al.'s walking model holds from 0 to {BOULIC_MAX_RV}: speeds above 0 and up to {}",
+                number(gait.speed),
+                skel_diagnostics::decimal(rv, 2),
+                number(leg),
+                number(BOULIC_MAX_RV * leg)
+            ));
+        }
+        let stride = stride_for_speed(gait.speed, leg);
+        let plan = Plan::build(figure, Gait { stride, ..gait })?;
+        match plan.range_fault(figure) {
+            None => Ok(plan),
+            Some(fault) => Err(format!(
+                "a speed of {} (a stride of {}) is more than the legs allow: {fault}{}",
+                number(plan.gait.speed),
+                number(stride),
+                plan.longest_stride(figure)
+                    .map(|s| format!(
+                        "; the fastest that fits is about {}",
+                        skel_diagnostics::decimal(speed_for_stride(s, leg), 2)
+                    ))
+                    .unwrap_or_default()
             )),
         }
     }
@@ -316,28 +370,22 @@ impl Plan {
                         miss
                     ));
                 }
-                let (lo, hi) = x_range(figure, leg.hip);
-                if thigh < lo || thigh > hi {
-                    return Some(format!(
-                        "`{}` would turn to {}° about x at {:.2} s, outside {}…{}",
-                        figure.name(leg.hip),
-                        number(thigh),
-                        t,
-                        number(lo - RANGE_MARGIN),
-                        number(hi + RANGE_MARGIN)
-                    ));
-                }
+                // The hip's pitch and the ankle's angle (the foot's pitch less the shank's).
+                // The hip's angle is the pitch in the pelvis's frame, which rotates and
+                // lists: at the edge of its range it can pass it by a degree or two.
                 let a = plan.foot - thigh - knee;
-                let (lo, hi) = ankle_range(figure, leg);
-                if a < lo || a > hi {
-                    return Some(format!(
-                        "`{}` would turn to {}° about x at {:.2} s, outside {}…{}",
-                        figure.name(leg.ankle),
-                        number(a),
-                        t,
-                        number(lo - RANGE_MARGIN),
-                        number(hi + RANGE_MARGIN)
-                    ));
+                for (joint, angle) in [(leg.hip, thigh), (leg.ankle, a)] {
+                    let (lo, hi) = x_range(figure, joint);
+                    if angle < lo || angle > hi {
+                        return Some(format!(
+                            "`{}` would turn to {}° about x at {:.2} s, outside {}…{}",
+                            figure.name(joint),
+                            number(angle),
+                            t,
+                            number(lo - RANGE_MARGIN),
+                            number(hi + RANGE_MARGIN)
+                        ));
+                    }
                 }
             }
         }
