@@ -23,7 +23,7 @@
 //! parse it once each, with no timing: `SKEL_FMT_PROFILE=100k valgrind --tool=callgrind
 //! --toggle-collect=format::format_once target/release/deps/format-*` counts the format
 //! alone (`format::verify_once`, `format::parse_once`: the verification, the parse;
-//! docs/performance.md).
+//! docs/performance.md). A format that is not counted comes first, as in criterion's loop.
 
 // A benchmark reports what it measures on stderr; the print lints are for libraries.
 #![allow(clippy::print_stderr)]
@@ -158,6 +158,13 @@ fn profile(label: &str) {
     let size = SIZES.iter().find(|s| s.1 == label);
     let size = *size.unwrap_or_else(|| panic!("SKEL_FMT_PROFILE={label}: not one of {SIZES:?}"));
     let input = &inputs(&[size])[0];
+    // One format first, not counted, as criterion's iterations follow one another: the
+    // counted one then meets the allocator as they do, not with the setup's many small
+    // blocks to gather (a one-off 17 M instructions at its first large allocation).
+    drop(black_box(skel_fmt::format_skeleton(
+        &input.text,
+        &FormatOptions::default(),
+    )));
     let out = format_once(black_box(&input.text));
     assert_eq!(out.as_deref(), Ok(input.formatted.as_str()));
     assert_eq!(verify_once(black_box(input)), Ok(()));

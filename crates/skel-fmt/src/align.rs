@@ -24,6 +24,8 @@ pub(crate) struct Row {
     pub name_width: usize,
     /// Its cells in [`Rows::cells`].
     pub cells: Range<usize>,
+    /// Whether every cell is written as the source spells it (no number is respelt).
+    pub as_written: bool,
 }
 
 /// The entries of a file (`None` for items that are not alignable entries), with their cells

@@ -42,10 +42,15 @@ pub(crate) fn format(
                 return None;
             }
             let from = rows.cells.len();
+            let mut as_written = true;
             rows.cells.extend(words.iter().map(|w| {
                 let t = &text[w.span.range()];
                 match w.kind {
-                    WordKind::Number => (numbers::canonical_cow(t).len(), Align::Right),
+                    WordKind::Number => {
+                        let written = numbers::canonical_cow(t);
+                        as_written &= matches!(written, std::borrow::Cow::Borrowed(_));
+                        (written.len(), Align::Right)
+                    }
                     _ => (t.chars().count(), Align::Left),
                 }
             }));
@@ -54,6 +59,7 @@ pub(crate) fn format(
                 end: semi.end as usize,
                 name_width: text[e.name.range()].chars().count() + 1,
                 cells: from..rows.cells.len(),
+                as_written,
             })
         })();
         rows.rows.push(row);

@@ -47,14 +47,14 @@ impl LineEnding {
 
     /// Appends `text` to `out` with each of its line breaks (a `\n` and the carriage returns
     /// right before it) written in this style.
-    pub(crate) fn push(self, out: &mut String, text: &str) {
+    pub(crate) fn push(self, out: &mut Vec<u8>, text: &str) {
         let mut rest = text;
         while let Some(i) = rest.find('\n') {
-            out.push_str(rest[..i].trim_end_matches('\r'));
-            out.push_str(self.as_str());
+            out.extend_from_slice(rest[..i].trim_end_matches('\r').as_bytes());
+            out.extend_from_slice(self.as_str().as_bytes());
             rest = &rest[i + 1..];
         }
-        out.push_str(rest);
+        out.extend_from_slice(rest.as_bytes());
     }
 }
 
@@ -76,9 +76,9 @@ mod tests {
     use super::*;
 
     fn pushed(style: LineEnding, text: &str) -> String {
-        let mut out = String::new();
+        let mut out = Vec::new();
         style.push(&mut out, text);
-        out
+        String::from_utf8(out).unwrap()
     }
 
     #[test]

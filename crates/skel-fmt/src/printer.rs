@@ -30,6 +30,19 @@ pub(crate) enum Sep {
 
 pub(crate) const SPACE: Sep = Sep::Space { pad: 0 };
 
+/// Spaces to copy from: for pads and indentation.
+const SPACES: &[u8; 32] = b"                                ";
+
+/// A cell of a row, for [`Printer::row_after_name`]: the spaces of alignment before it, its
+/// text, where that text stands in the source when it is written as it is there (`None` for
+/// a respelt number), and its width in characters.
+pub(crate) struct RowCell<'t> {
+    pub pad: usize,
+    pub text: std::borrow::Cow<'t, str>,
+    pub from: Option<usize>,
+    pub width: usize,
+}
+
 /// Widths in characters of the short texts of a file (names, numbers). In an ASCII file (most
 /// files) a width is a length, which the file's one test says, rather than each name's
 /// bytes; otherwise it is the bytes but UTF-8's continuation bytes (`chars().count()` would
@@ -215,7 +228,10 @@ pub(crate) struct Printer<'a> {
     /// The file's own line ending, for every line break written (`line_endings`).
     eol: LineEnding,
     widths: Widths,
-    pub out: String,
+    /// The output so far: bytes, so that a row can be written through a buffer of its own
+    /// ([`Self::row_after_name`]); UTF-8 by construction (whole source tokens and comments,
+    /// ASCII separators), which [`Self::finish`] checks once.
+    pub out: Vec<u8>,
     /// Characters on the current output line.
     pub col: usize,
     /// The nesting level of the current output line.
@@ -243,7 +259,7 @@ impl<'a> Printer<'a> {
             options,
             eol: LineEnding::of(text),
             widths: Widths::of_file(text),
-            out: String::with_capacity(text.len() + text.len() / 8),
+            out: Vec::with_capacity(text.len() + text.len() / 8),
             col: 0,
             line_level: 0,
             comments,
@@ -277,12 +293,12 @@ impl<'a> Printer<'a> {
     /// [`Self::write`] for a token's text, which holds no line break.
     #[inline]
     fn write_token(&mut self, s: &str) {
-        self.out.push_str(s);
+        self.out.extend_from_slice(s.as_bytes());
         self.col += self.widths.of(s);
     }
 
     fn space(&mut self) {
-        self.out.push(' ');
+        self.out.push(b' ');
         self.col += 1;
     }
 
@@ -290,17 +306,16 @@ impl<'a> Printer<'a> {
     /// less than a copy; an indentation as one copy.
     #[inline]
     fn spaces(&mut self, n: usize) {
-        const SPACES: &str = "                                                                ";
         if n <= 4 {
             for _ in 0..n {
-                self.out.push(' ');
+                self.out.push(b' ');
             }
             return;
         }
         let mut n = n;
         while n > 0 {
             let k = n.min(SPACES.len());
-            self.out.push_str(&SPACES[..k]);
+            self.out.extend_from_slice(&SPACES[..k]);
             n -= k;
         }
     }
@@ -309,12 +324,13 @@ impl<'a> Printer<'a> {
         if self.out.is_empty() {
             return;
         }
-        while self.out.ends_with(' ') {
+        while self.out.last() == Some(&b' ') {
             self.out.pop();
         }
-        self.out.push_str(self.eol.as_str());
+        let eol = self.eol.as_str().as_bytes();
+        self.out.extend_from_slice(eol);
         if blank {
-            self.out.push_str(self.eol.as_str());
+            self.out.extend_from_slice(eol);
         }
         let cols = self.options.indent_cols(level);
         self.spaces(cols);
@@ -497,25 +513,51 @@ impl<'a> Printer<'a> {
         self.after_comment = false;
     }
 
-    /// Writes the rest of an entry after its name — `:`, each cell (its pad, text and width in
-    /// characters) after a space and its pad, `;` — where the caller knows that no comment
-    /// lies (a row: see [`crate::align`]), so none is looked for; `end` is where the entry
-    /// ends in the source. The same bytes as [`Self::token`] with `Sep::Glue` for `:` and `;`
-    /// and `Sep::Space { pad }` for the cells.
-    pub fn row_after_name<'t>(
-        &mut self,
-        cells: impl Iterator<Item = (usize, std::borrow::Cow<'t, str>, usize)>,
-        end: usize,
-    ) {
-        self.out.push(':');
-        self.col += 1;
-        for (pad, text, width) in cells {
-            self.spaces(1 + pad);
-            self.out.push_str(&text);
-            self.col += 1 + pad + width;
+    /// Writes the rest of an entry after its name — `:`, each cell after a space and its pad,
+    /// `;` — where the caller knows that no comment lies (a row: see [`crate::align`]), so none
+    /// is looked for; `end` is where the entry ends in the source. The same bytes as
+    /// [`Self::token`] with `Sep::Glue` for `:` and `;` and `Sep::Space { pad }` for the cells.
+    ///
+    /// The row goes through a buffer on the stack and into the output with one copy: a cell
+    /// and the spaces before it are copied as fixed-size blocks (the bytes past their end are
+    /// overwritten by what follows, or left out), not as a call into the C library for a few
+    /// bytes each.
+    pub fn row_after_name<'t>(&mut self, cells: impl Iterator<Item = RowCell<'t>>, end: usize) {
+        const ROOM: usize = 128;
+        let source = self.text.as_bytes();
+        let mut buf = [0u8; ROOM + SPACES.len()];
+        buf[0] = b':';
+        let mut n = 1;
+        let mut col = self.col + 1;
+        for cell in cells {
+            let spaces = 1 + cell.pad;
+            let text = cell.text.as_bytes();
+            let len = text.len();
+            col += spaces + cell.width;
+            if n + spaces + len > ROOM || spaces > SPACES.len() {
+                // A long row or a wide pad: what the buffer holds, then the cell directly.
+                self.out.extend_from_slice(&buf[..n]);
+                n = 0;
+                if spaces + len > ROOM || spaces > SPACES.len() {
+                    self.spaces(spaces);
+                    self.out.extend_from_slice(text);
+                    continue;
+                }
+            }
+            buf[n..n + SPACES.len()].copy_from_slice(SPACES);
+            n += spaces;
+            match cell.from {
+                // A cell of at most 16 bytes, as written at `at` with 16 bytes after it there.
+                Some(at) if len <= 16 && at + 16 <= source.len() => {
+                    buf[n..n + 16].copy_from_slice(&source[at..at + 16]);
+                }
+                _ => buf[n..n + len].copy_from_slice(text),
+            }
+            n += len;
         }
-        self.out.push(';');
-        self.col += 1;
+        buf[n] = b';';
+        self.out.extend_from_slice(&buf[..n + 1]);
+        self.col = col + 1;
         self.token_written(end);
     }
 
@@ -541,12 +583,21 @@ impl<'a> Printer<'a> {
     pub fn finish(mut self) -> String {
         let len = self.text.len();
         self.comments_before(len + 1, 0, true, Some(len));
-        while self.out.ends_with([' ', '\n', '\r']) {
+        while self
+            .out
+            .last()
+            .is_some_and(|b| matches!(b, b' ' | b'\n' | b'\r'))
+        {
             self.out.pop();
         }
         if !self.out.is_empty() {
-            self.out.push_str(self.eol.as_str());
+            self.out.extend_from_slice(self.eol.as_str().as_bytes());
         }
-        self.out
+        // Never fails: every byte written is a whole token or comment of the source, or ASCII.
+        // Were it to, the replacement characters would fail the verification that follows.
+        match String::from_utf8(self.out) {
+            Ok(out) => out,
+            Err(e) => String::from_utf8_lossy(e.as_bytes()).into_owned(),
+        }
     }
 }

@@ -16,9 +16,12 @@
 use crate::align::{self, Align, Pads, Row, Rows};
 use crate::numbers;
 use crate::options::FormatOptions;
-use crate::printer::{classify, CommentIndex, Printer, Sep, Widths, SPACE};
+use crate::printer::{classify, CommentIndex, Printer, RowCell, Sep, Widths, SPACE};
 use skel_syntax::token::WordKind;
-use skel_syntax::tree::{CompoundParts, Decl, LimbParts, NodeId, NodeKind, SkelTree, TopItem};
+use skel_syntax::tree::{
+    CompoundParts, Decl, LimbParts, NodeId, NodeKind, SkelTree, TopItem, Word,
+};
+use std::borrow::Cow;
 
 /// Where each construct landed in the output, for range formatting; empty (and the setters
 /// do nothing) when no range is asked for.
@@ -107,6 +110,12 @@ fn decl_row(
         return None;
     }
     let from = cells.len();
+    let mut as_written = true;
+    let mut number = |w: &Word| {
+        let written = numbers::canonical_cow(&text[w.span.range()]);
+        as_written &= matches!(written, Cow::Borrowed(_));
+        (written.len(), Align::Right)
+    };
     for w in words.chunks(3) {
         let (WordKind::Name, WordKind::Number, WordKind::Number) =
             (w[0].kind, w[1].kind, w[2].kind)
@@ -115,20 +124,15 @@ fn decl_row(
             return None;
         };
         cells.push((widths.of(&text[w[0].span.range()]), Align::Left));
-        cells.push((
-            numbers::canonical_cow(&text[w[1].span.range()]).len(),
-            Align::Right,
-        ));
-        cells.push((
-            numbers::canonical_cow(&text[w[2].span.range()]).len(),
-            Align::Right,
-        ));
+        cells.push(number(&w[1]));
+        cells.push(number(&w[2]));
     }
     Some(Row {
         start: decl.name.start as usize,
         end: semi.end as usize,
         name_width: widths.of(&text[decl.name.range()]) + 1,
         cells: from..cells.len(),
+        as_written,
     })
 }
 
@@ -199,14 +203,7 @@ pub(crate) fn format(
         match *item {
             TopItem::Decl(d) => {
                 let span = match &rows.rows[i] {
-                    Some(r) => row(
-                        &mut p,
-                        tree,
-                        d,
-                        sep,
-                        &rows.cells[r.cells.clone()],
-                        pads.get(i),
-                    ),
+                    Some(r) => row(&mut p, tree, d, sep, r, &rows, pads.get(i)),
                     None => decl(&mut p, tree, d, sep, pads.get(i)),
                 };
                 spans.decl(d as usize, span);
@@ -237,27 +234,34 @@ fn decl_rows(text: &str, tree: &SkelTree, index: &CommentIndex, widths: Widths) 
 }
 
 /// [`decl`] for a declaration that is a row ([`decl_row`]: no comment inside, a `;`), whose
-/// tokens after the name are written at once, with no comment to look for between them;
-/// `cells` are its cells' widths.
+/// tokens after the name are written at once, with no comment to look for between them.
 fn row(
     p: &mut Printer<'_>,
     tree: &SkelTree,
     d: u32,
     sep: Sep,
-    cells: &[(usize, Align)],
+    row: &Row,
+    rows: &Rows,
     pads: Option<&[usize]>,
 ) -> (usize, usize) {
     let decl = tree.decls[d as usize];
     let name = decl.name.range();
     let start = p.token(name.start, name.end, p.src(name.start, name.end), sep, 0);
     let text = p.source();
+    let cells = &rows.cells[row.cells.clone()];
     let words = tree.decl_words(&decl).iter().zip(cells).enumerate();
     let cells = words.map(|(k, (word, &(width, _)))| {
-        let raw = &text[word.span.range()];
+        let (at, raw) = (word.span.start as usize, &text[word.span.range()]);
         let pad = pads.map_or(0, |p| p[k]);
-        match word.kind {
-            WordKind::Number => (pad, numbers::canonical_cow(raw), width),
-            _ => (pad, raw.into(), width),
+        let (text, from) = match word.kind {
+            WordKind::Number if !row.as_written => (numbers::canonical_cow(raw), None),
+            _ => (Cow::Borrowed(raw), Some(at)),
+        };
+        RowCell {
+            pad,
+            text,
+            from,
+            width,
         }
     });
     let end = decl.semi.map_or(decl.span.end, |semi| semi.end);
@@ -573,5 +577,64 @@ fn open(
             };
             spans.node(i, (at, p.out.len()));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use skel_diagnostics::FileId;
+
+    /// A row written at once ([`row`]) is the same bytes, and leaves the same column, as the
+    /// same declaration written token by token ([`decl`]): with short and long cells (more
+    /// than the 16 bytes copied at once), pads wider than the spaces copied at once, rows
+    /// longer than the row's buffer, respelt numbers, and a last row that ends the file.
+    #[test]
+    fn a_row_is_written_as_token_by_token() {
+        let long_axis = "an_axis_with_a_name_longer_than_sixteen_bytes";
+        let long_number = "-1234567890123456789012345678901234567890.5";
+        let many = "x 1 2 y 3 4 z 5 6 ".repeat(12);
+        let text = format!(
+            "a: x 1 2;\nlong_joint_name_here: {long_axis} 0 {long_number} y +5 .5;\n\
+             b: {many};\nc: x 05 -0; d: y 1 2 z 3 4;\n\nshort: x 1 2;\ne: z 7 8;"
+        );
+        let parsed = skel_syntax::parse_skeleton(&text, FileId(0));
+        assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+        let tree = &parsed.tree;
+        let options = FormatOptions::default();
+        let comments = classify(&text, &tree.comments);
+        let index = CommentIndex::new(&text, &comments);
+        let rows = decl_rows(&text, tree, &index, Widths::of_file(&text));
+        let pads = align::pads(&text, &rows, &index);
+        let sep = Sep::Line {
+            level: 0,
+            blank: true,
+        };
+        let mut tested = 0;
+        for (i, item) in tree.top.iter().enumerate() {
+            let (TopItem::Decl(d), Some(r)) = (*item, &rows.rows[i]) else {
+                continue;
+            };
+            // After some output, so that the row's line break and column are exercised too.
+            let printer = || {
+                let mut p = Printer::new(&text, &options, comments.clone());
+                p.out.extend_from_slice(b"x");
+                p.col = 1;
+                p
+            };
+            let (mut fast, mut slow) = (printer(), printer());
+            let fast_span = row(&mut fast, tree, d, sep, r, &rows, pads.get(i));
+            let slow_span = decl(&mut slow, tree, d, sep, pads.get(i));
+            assert_eq!(
+                String::from_utf8_lossy(&fast.out),
+                String::from_utf8_lossy(&slow.out)
+            );
+            assert_eq!((fast.col, fast_span), (slow.col, slow_span));
+            tested += 1;
+        }
+        assert_eq!(tested, 7);
+        // The pads wider than one copy of spaces, and the row longer than the buffer.
+        assert!(pads.get(0).is_some_and(|p| p.iter().any(|&w| w > 32)));
+        assert!(tree.decls[2].span.range().len() > 200);
     }
 }
