@@ -89,18 +89,22 @@ pub(crate) fn pads(text: &str, rows: &Rows, index: &CommentIndex) -> Pads {
 /// the second pass that the first pass aligned (issue 13 item 15). With no comment on a
 /// line of its own in the gap, two line breaks outside comments are a blank line.
 fn blank_line_in_gap(gap: &str) -> bool {
-    let mut breaks = 0;
-    let mut rest = gap;
-    while let Some(at) = rest.find(['\n', '/']) {
-        if rest[at..].starts_with("/*") {
+    // Byte by byte: most gaps are a line break, or a comment and one.
+    let bytes = gap.as_bytes();
+    let (mut breaks, mut at) = (0, 0);
+    while at < bytes.len() {
+        match bytes[at] {
+            b'\n' => breaks += 1,
             // Comments do not nest: the first `*/` ends one (an unclosed one is not formatted).
-            rest = rest[at + 2..]
-                .split_once("*/")
-                .map_or("", |(_, after)| after);
-            continue;
+            b'/' if bytes.get(at + 1) == Some(&b'*') => {
+                at = gap[at + 2..]
+                    .find("*/")
+                    .map_or(bytes.len(), |i| at + 2 + i + 2);
+                continue;
+            }
+            _ => {}
         }
-        breaks += usize::from(rest.as_bytes()[at] == b'\n');
-        rest = &rest[at + 1..];
+        at += 1;
     }
     breaks >= 2
 }
@@ -109,11 +113,14 @@ fn flush(rows: &Rows, run: &[usize], out: &mut Pads, widths: &mut Vec<usize>) {
     if run.len() < 2 {
         return;
     }
-    let rows_in = || run.iter().filter_map(|&i| rows.rows[i].as_ref());
+    let rows_in = || {
+        run.iter()
+            .filter_map(|&i| Some((i, rows.rows[i].as_ref()?)))
+    };
     let cells = |r: &Row| &rows.cells[r.cells.clone()];
     let mut name = 0;
     widths.clear();
-    for r in rows_in() {
+    for (_, r) in rows_in() {
         name = name.max(r.name_width);
         let row_cells = cells(r);
         if widths.len() < row_cells.len() {
@@ -123,18 +130,24 @@ fn flush(rows: &Rows, run: &[usize], out: &mut Pads, widths: &mut Vec<usize>) {
             *max = (*max).max(w);
         }
     }
-    for (&i, row) in run.iter().zip(rows_in()) {
+    for (i, row) in rows_in() {
         let from = out.pads.len();
         // What the cell before leaves to pad: the name's padding, or a left-aligned cell's.
         let mut left_over = name - row.name_width;
-        for (&(w, align), &widest) in cells(row).iter().zip(widths.iter()) {
-            let (before, after) = match align {
-                Align::Right => (widest - w, 0),
-                Align::Left => (0, widest - w),
-            };
-            out.pads.push(left_over + before);
-            left_over = after;
-        }
+        let pads = cells(row)
+            .iter()
+            .zip(widths.iter())
+            .map(|(&(w, align), &widest)| {
+                let (before, after) = match align {
+                    Align::Right => (widest - w, 0),
+                    Align::Left => (0, widest - w),
+                };
+                let pad = left_over + before;
+                left_over = after;
+                pad
+            });
+        // One extend (the zip knows its length): a push per cell checked the room each time.
+        out.pads.extend(pads);
         out.at[i] = Some(from..out.pads.len());
     }
 }

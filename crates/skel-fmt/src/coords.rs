@@ -6,7 +6,7 @@
 use crate::align::{self, Align, Row, Rows};
 use crate::numbers;
 use crate::options::FormatOptions;
-use crate::printer::{classify, CommentIndex, Printer, Sep};
+use crate::printer::{classify, CommentIndex, Printer, Sep, Widths};
 use crate::skeleton::colon_after;
 use skel_syntax::token::WordKind;
 use skel_syntax::tree::CoordsTree;
@@ -17,7 +17,7 @@ pub(crate) fn format(
     options: &FormatOptions,
 ) -> (String, Vec<(usize, usize)>) {
     let comments = classify(text, &tree.comments);
-    let index = CommentIndex::new(text, &comments);
+    let index = CommentIndex::new(text, Widths::of_file(text), &comments);
     let mut rows = Rows::default();
     for e in &tree.entries {
         let row = (|| {

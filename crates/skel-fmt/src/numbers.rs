@@ -19,22 +19,27 @@ pub(crate) fn canonical_cow(text: &str) -> std::borrow::Cow<'_, str> {
 }
 
 /// Whether [`canonical`] leaves a number token as it is: no `+`, no leading zero, no bare
-/// point, no negative zero.
-fn is_canonical(text: &str) -> bool {
+/// point, no negative zero. On the bytes, as one match: the formatter asks it of every number.
+pub(crate) fn is_canonical(text: &str) -> bool {
     let bytes = text.as_bytes();
     let (negative, digits) = match bytes.first() {
         Some(b'-') => (true, &bytes[1..]),
         Some(b'+') => return false,
         _ => (false, bytes),
     };
-    let point = digits.iter().position(|&b| b == b'.');
-    let int = &digits[..point.unwrap_or(digits.len())];
-    let frac = point.map(|i| &digits[i + 1..]);
-    let zero_int = int == b"0";
-    !int.is_empty()
-        && (zero_int || int[0] != b'0')
-        && frac.is_none_or(|f| !f.is_empty())
-        && !(negative && zero_int && frac.is_none_or(|f| f.iter().all(|&b| b == b'0')))
+    match digits {
+        // No integer part (`.5`).
+        [] | [b'.', ..] => false,
+        // The integer part is `0` exactly, and a negative zero is not canonical.
+        [b'0'] => !negative,
+        // `0.`: a bare point; `-0.00`: a negative zero.
+        [b'0', b'.'] => false,
+        [b'0', b'.', fraction @ ..] => !(negative && fraction.iter().all(|&b| b == b'0')),
+        // A leading zero (`05`).
+        [b'0', ..] => false,
+        // A bare point (`5.`): the lexer lets a number hold one point at most.
+        _ => digits.last() != Some(&b'.'),
+    }
 }
 
 /// The canonical spelling of a number token (which the lexer has validated).

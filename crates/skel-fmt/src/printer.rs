@@ -12,9 +12,12 @@
 //! meaning; the classification only decides the layout, and it is stable under formatting,
 //! which is what makes the formatter idempotent.
 
+use crate::align::Align;
 use crate::line_endings::LineEnding;
+use crate::numbers;
 use crate::options::FormatOptions;
-use skel_syntax::token::Comment;
+use skel_syntax::token::{Comment, WordKind};
+use skel_syntax::tree::Word;
 use std::cell::Cell;
 
 /// What goes before a token.
@@ -33,14 +36,14 @@ pub(crate) const SPACE: Sep = Sep::Space { pad: 0 };
 /// Spaces to copy from: for pads and indentation.
 const SPACES: &[u8; 32] = b"                                ";
 
-/// A cell of a row, for [`Printer::row_after_name`]: the spaces of alignment before it, its
-/// text, where that text stands in the source when it is written as it is there (`None` for
-/// a respelt number), and its width in characters.
-pub(crate) struct RowCell<'t> {
-    pub pad: usize,
-    pub text: std::borrow::Cow<'t, str>,
-    pub from: Option<usize>,
-    pub width: usize,
+/// The cells of a row, for [`Printer::row_after_name`]: its words, each with its width in
+/// characters as written and the spaces of alignment before it (none without `pads`), and
+/// whether every word is written as the source spells it (no number to respell).
+pub(crate) struct RowCells<'t> {
+    pub words: &'t [Word],
+    pub widths: &'t [(usize, Align)],
+    pub pads: Option<&'t [usize]>,
+    pub as_written: bool,
 }
 
 /// Widths in characters of the short texts of a file (names, numbers). In an ASCII file (most
@@ -94,10 +97,13 @@ pub(crate) fn classify(text: &str, comments: &[Comment]) -> Vec<CommentInfo> {
         .iter()
         .map(|c| {
             let (start, end) = (c.span.start as usize, c.span.end as usize);
-            let before = &bytes[..start];
-            // `rfind` searches a word at a time (`rposition` byte by byte).
-            let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
-            let own_line = before[line_start..].iter().all(|b| b.is_ascii_whitespace());
+            // Only white space between the line's start (or the file's) and the comment: the
+            // nearest byte before it that is not white space other than `\n` is a `\n`.
+            let own_line = bytes[..start]
+                .iter()
+                .rev()
+                .find(|&&b| !matches!(b, b' ' | b'\t' | b'\r' | 0x0c))
+                .is_none_or(|&b| b == b'\n');
             let after = &bytes[end..];
             let next = after
                 .iter()
@@ -153,13 +159,13 @@ pub(crate) struct CommentIndex {
 }
 
 impl CommentIndex {
-    pub fn new(text: &str, comments: &[CommentInfo]) -> CommentIndex {
+    pub fn new(text: &str, widths: Widths, comments: &[CommentInfo]) -> CommentIndex {
         let mut width = vec![0];
         let mut forcing = vec![0];
         let mut own_line = vec![0];
         for c in comments {
             own_line.push(own_line.last().unwrap() + u32::from(c.own_line));
-            width.push(width.last().unwrap() + text[c.start..c.end].chars().count() + 1);
+            width.push(width.last().unwrap() + widths.of(&text[c.start..c.end]) + 1);
             forcing.push(
                 forcing.last().unwrap() + u32::from(c.forces_break() || c.directive.is_some()),
             );
@@ -522,18 +528,25 @@ impl<'a> Printer<'a> {
     /// and the spaces before it are copied as fixed-size blocks (the bytes past their end are
     /// overwritten by what follows, or left out), not as a call into the C library for a few
     /// bytes each.
-    pub fn row_after_name<'t>(&mut self, cells: impl Iterator<Item = RowCell<'t>>, end: usize) {
+    pub fn row_after_name(&mut self, cells: &RowCells<'_>, end: usize) {
         const ROOM: usize = 128;
         let source = self.text.as_bytes();
         let mut buf = [0u8; ROOM + SPACES.len()];
         buf[0] = b':';
         let mut n = 1;
         let mut col = self.col + 1;
-        for cell in cells {
-            let spaces = 1 + cell.pad;
-            let text = cell.text.as_bytes();
+        for (k, (word, &(width, _))) in cells.words.iter().zip(cells.widths).enumerate() {
+            let spaces = 1 + cells.pads.map_or(0, |p| p[k]);
+            let (at, to) = (word.span.start as usize, word.span.end as usize);
+            let respelt = match word.kind {
+                WordKind::Number if !cells.as_written => {
+                    Some(numbers::canonical_cow(&self.text[at..to]))
+                }
+                _ => None,
+            };
+            let text = respelt.as_deref().map_or(&source[at..to], str::as_bytes);
             let len = text.len();
-            col += spaces + cell.width;
+            col += spaces + width;
             if n + spaces + len > ROOM || spaces > SPACES.len() {
                 // A long row or a wide pad: what the buffer holds, then the cell directly.
                 self.out.extend_from_slice(&buf[..n]);
@@ -546,12 +559,11 @@ impl<'a> Printer<'a> {
             }
             buf[n..n + SPACES.len()].copy_from_slice(SPACES);
             n += spaces;
-            match cell.from {
-                // A cell of at most 16 bytes, as written at `at` with 16 bytes after it there.
-                Some(at) if len <= 16 && at + 16 <= source.len() => {
-                    buf[n..n + 16].copy_from_slice(&source[at..at + 16]);
-                }
-                _ => buf[n..n + len].copy_from_slice(text),
+            if respelt.is_none() && len <= 16 && at + 16 <= source.len() {
+                // At most 16 bytes, as written at `at`, with 16 bytes after it there.
+                buf[n..n + 16].copy_from_slice(&source[at..at + 16]);
+            } else {
+                buf[n..n + len].copy_from_slice(text);
             }
             n += len;
         }

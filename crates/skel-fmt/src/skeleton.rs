@@ -16,12 +16,11 @@
 use crate::align::{self, Align, Pads, Row, Rows};
 use crate::numbers;
 use crate::options::FormatOptions;
-use crate::printer::{classify, CommentIndex, Printer, RowCell, Sep, Widths, SPACE};
+use crate::printer::{classify, CommentIndex, Printer, RowCells, Sep, Widths, SPACE};
 use skel_syntax::token::WordKind;
 use skel_syntax::tree::{
     CompoundParts, Decl, LimbParts, NodeId, NodeKind, SkelTree, TopItem, Word,
 };
-use std::borrow::Cow;
 
 /// Where each construct landed in the output, for range formatting; empty (and the setters
 /// do nothing) when no range is asked for.
@@ -112,9 +111,12 @@ fn decl_row(
     let from = cells.len();
     let mut as_written = true;
     let mut number = |w: &Word| {
-        let written = numbers::canonical_cow(&text[w.span.range()]);
-        as_written &= matches!(written, Cow::Borrowed(_));
-        (written.len(), Align::Right)
+        let raw = &text[w.span.range()];
+        if numbers::is_canonical(raw) {
+            return (raw.len(), Align::Right);
+        }
+        as_written = false;
+        (numbers::canonical(raw).len(), Align::Right)
     };
     for w in words.chunks(3) {
         let (WordKind::Name, WordKind::Number, WordKind::Number) =
@@ -161,8 +163,8 @@ pub(crate) fn format(
     ranges: bool,
 ) -> (String, OutSpans) {
     let comments = classify(text, &tree.comments);
-    let index = CommentIndex::new(text, &comments);
     let widths = Widths::of_file(text);
+    let index = CommentIndex::new(text, widths, &comments);
     let m = measure(text, tree, &index, widths);
     let mut p = Printer::new(text, options, comments);
     let mut spans = OutSpans::default();
@@ -247,25 +249,14 @@ fn row(
     let decl = tree.decls[d as usize];
     let name = decl.name.range();
     let start = p.token(name.start, name.end, p.src(name.start, name.end), sep, 0);
-    let text = p.source();
-    let cells = &rows.cells[row.cells.clone()];
-    let words = tree.decl_words(&decl).iter().zip(cells).enumerate();
-    let cells = words.map(|(k, (word, &(width, _)))| {
-        let (at, raw) = (word.span.start as usize, &text[word.span.range()]);
-        let pad = pads.map_or(0, |p| p[k]);
-        let (text, from) = match word.kind {
-            WordKind::Number if !row.as_written => (numbers::canonical_cow(raw), None),
-            _ => (Cow::Borrowed(raw), Some(at)),
-        };
-        RowCell {
-            pad,
-            text,
-            from,
-            width,
-        }
-    });
+    let cells = RowCells {
+        words: tree.decl_words(&decl),
+        widths: &rows.cells[row.cells.clone()],
+        pads,
+        as_written: row.as_written,
+    };
     let end = decl.semi.map_or(decl.span.end, |semi| semi.end);
-    p.row_after_name(cells, end as usize);
+    p.row_after_name(&cells, end as usize);
     (start, p.out.len())
 }
 
@@ -603,8 +594,9 @@ mod tests {
         let tree = &parsed.tree;
         let options = FormatOptions::default();
         let comments = classify(&text, &tree.comments);
-        let index = CommentIndex::new(&text, &comments);
-        let rows = decl_rows(&text, tree, &index, Widths::of_file(&text));
+        let widths = Widths::of_file(&text);
+        let index = CommentIndex::new(&text, widths, &comments);
+        let rows = decl_rows(&text, tree, &index, widths);
         let pads = align::pads(&text, &rows, &index);
         let sep = Sep::Line {
             level: 0,
