@@ -308,22 +308,24 @@ impl<'a> Printer<'a> {
         self.col += 1;
     }
 
-    /// Writes `n` spaces: a few (a separator, an alignment pad) one at a time, which costs
-    /// less than a copy; an indentation as one copy.
+    /// Writes `n` spaces, as copies of a fixed size with the surplus cut off: no call into
+    /// the C library for a few bytes.
     #[inline]
     fn spaces(&mut self, n: usize) {
-        if n <= 4 {
-            for _ in 0..n {
-                self.out.push(b' ');
-            }
-            return;
+        let to = self.out.len() + n;
+        while self.out.len() < to {
+            self.out.extend_from_slice(SPACES);
         }
-        let mut n = n;
-        while n > 0 {
-            let k = n.min(SPACES.len());
-            self.out.extend_from_slice(&SPACES[..k]);
-            n -= k;
+        self.out.truncate(to);
+    }
+
+    /// Writes the file's line break.
+    #[inline]
+    fn line_break(&mut self) {
+        if self.eol == LineEnding::CrLf {
+            self.out.push(b'\r');
         }
+        self.out.push(b'\n');
     }
 
     fn newline(&mut self, level: usize, blank: bool) {
@@ -333,10 +335,9 @@ impl<'a> Printer<'a> {
         while self.out.last() == Some(&b' ') {
             self.out.pop();
         }
-        let eol = self.eol.as_str().as_bytes();
-        self.out.extend_from_slice(eol);
+        self.line_break();
         if blank {
-            self.out.extend_from_slice(eol);
+            self.line_break();
         }
         let cols = self.options.indent_cols(level);
         self.spaces(cols);
@@ -455,6 +456,30 @@ impl<'a> Printer<'a> {
         debug_assert!(!text.contains('\n'), "{text:?} spans lines");
         let token = (start, end, text);
         self.token_written_by(token, sep, comment_level, Self::write_token)
+    }
+
+    /// [`Self::token`] for a token written as the source spells it at `start..end` (a name),
+    /// copied from there as a block of a fixed size when it is short, with the surplus cut off.
+    #[inline]
+    pub fn source_token(
+        &mut self,
+        start: usize,
+        end: usize,
+        sep: Sep,
+        comment_level: usize,
+    ) -> usize {
+        let token = (start, end, &self.text[start..end]);
+        self.token_written_by(token, sep, comment_level, |p, text| {
+            let at = p.out.len();
+            match p.text.as_bytes().get(start..start + 16) {
+                Some(block) if text.len() <= 16 => {
+                    p.out.extend_from_slice(block);
+                    p.out.truncate(at + text.len());
+                }
+                _ => p.out.extend_from_slice(text.as_bytes()),
+            }
+            p.col += p.widths.of(text);
+        })
     }
 
     /// [`Self::token`] for a text that may span lines: what stands where it does not belong

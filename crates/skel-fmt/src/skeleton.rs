@@ -248,7 +248,7 @@ fn row(
 ) -> (usize, usize) {
     let decl = tree.decls[d as usize];
     let name = decl.name.range();
-    let start = p.token(name.start, name.end, p.src(name.start, name.end), sep, 0);
+    let start = p.source_token(name.start, name.end, sep, 0);
     let cells = RowCells {
         words: tree.decl_words(&decl),
         widths: &rows.cells[row.cells.clone()],
@@ -269,7 +269,7 @@ fn decl(
 ) -> (usize, usize) {
     let decl = tree.decls[d as usize];
     let name = decl.name.range();
-    let start = p.token(name.start, name.end, p.src(name.start, name.end), sep, 0);
+    let start = p.source_token(name.start, name.end, sep, 0);
     let colon = colon_after(p.source(), name.end);
     p.token(colon, colon + 1, ":", Sep::Glue, 1);
     for (k, word) in tree.decl_words(&decl).iter().enumerate() {
@@ -521,14 +521,7 @@ fn open(
             );
             spans.node(i, (at, at + 5));
             if let Some(head) = head {
-                let name = p.src(head.start as usize, head.end as usize);
-                p.token(
-                    head.start as usize,
-                    head.end as usize,
-                    name,
-                    SPACE,
-                    level + 1,
-                );
+                p.source_token(head.start as usize, head.end as usize, SPACE, level + 1);
             }
             // Inside a limb a broken compound's items hang from the line it starts on.
             let level = if in_limb { p.line_level } else { level };
@@ -561,10 +554,9 @@ fn open(
         }
         kind => {
             let (start, end) = (node.span.start as usize, node.span.end as usize);
-            let name = p.src(start, end);
             let at = match kind {
-                NodeKind::Joint => p.token(start, end, name, sep, comment_level),
-                _ => p.token_as_written((start, end), name, sep, comment_level),
+                NodeKind::Joint => p.source_token(start, end, sep, comment_level),
+                _ => p.token_as_written((start, end), p.src(start, end), sep, comment_level),
             };
             spans.node(i, (at, p.out.len()));
         }
