@@ -92,7 +92,7 @@ fn parse_skeleton_lexed(
     lexing: Lexing,
 ) -> ParsedSkeleton {
     let recoveries = std::cell::Cell::new(0);
-    let merged = std::cell::RefCell::new(lexer::MergedCompounds::default());
+    let merged = std::cell::RefCell::new(lexer::MergedCompounds::for_text(text.len()));
     let comments = std::mem::take(&mut recycled.comments);
     let mut builder = SkelBuilder::new(text, file, &recoveries, recycled, &merged);
     let mut lexer = match lexing {

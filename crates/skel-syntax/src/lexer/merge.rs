@@ -39,6 +39,16 @@ pub(crate) struct MergedCompounds {
 }
 
 impl MergedCompounds {
+    /// Room for the tokens of a text of `len` bytes (a generous guess: a token per four
+    /// bytes, as a deeply indented description has), so that the list is not copied as it
+    /// grows; room never used is never touched.
+    pub(crate) fn for_text(len: usize) -> MergedCompounds {
+        MergedCompounds {
+            tokens: Vec::with_capacity(len / 4),
+            ..MergedCompounds::default()
+        }
+    }
+
     /// The tokens of the merged compound whose `begin` is at `at`.
     pub(crate) fn tokens_of(&mut self, at: usize) -> &[(u32, u32)] {
         while self.compounds[self.next].0 as usize != at {
