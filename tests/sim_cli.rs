@@ -365,3 +365,26 @@ fn walk_the_dragon_strictly_and_refuse_a_sharp_turn() {
         "{stderr}"
     );
 }
+
+#[test]
+fn a_repeat_of_blocks_that_make_no_frames_does_not_hang() {
+    // A million times round a million times round nothing: no frame is made, so no frame
+    // budget ever saw the loop; the run and the editor's run as you type spun for ever.
+    let dir = tempfile::tempdir().unwrap();
+    let script = write(
+        dir.path(),
+        "empty.moves",
+        "repeat 1000000\n  repeat 1000000\n  end\nend\nbend r_elbow x -30 over 2\n",
+    );
+    let out = dir.path().join("empty.json");
+    skelsim()
+        .args(["run", "human"])
+        .arg(&script)
+        .arg("-o")
+        .arg(&out)
+        .timeout(std::time::Duration::from_secs(60))
+        .assert()
+        .success();
+    let frames = read_frames(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(frames.frames.len(), 3);
+}

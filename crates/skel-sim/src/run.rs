@@ -143,16 +143,22 @@ impl Runner<'_> {
                         self.shortened(request, *span, &progress[i]);
                     }
                 }
-                Op::Hold { frames } => {
+                Op::Hold { frames, .. } => {
                     for _ in 0..*frames {
                         self.emit()?;
                     }
                 }
-                Op::Reset => {
+                Op::Reset { .. } => {
                     self.sim.reset();
                     self.emit()?;
                 }
                 Op::Repeat { count, body } => {
+                    // A body that makes no frames changes nothing (every change is a frame);
+                    // going round it a million times a million times would hang the run, and
+                    // no frame budget would ever see it.
+                    if crate::script::frames_of(body) == 0 {
+                        continue;
+                    }
                     for _ in 0..*count {
                         self.ops(body)?;
                     }
