@@ -76,7 +76,7 @@ enum Command {
         #[arg(long, value_name = "FORMAT", default_value = "json")]
         format: FramesArg,
         /// Playback rate recorded in the frames, frames per second.
-        #[arg(long, default_value_t = 30.0, value_parser = parse_fps)]
+        #[arg(long, default_value_t = skel_frames::DEFAULT_FPS, value_parser = parse_fps)]
         fps: f64,
         /// A request shortened by a constraint is an error, not a warning.
         #[arg(long)]
@@ -179,7 +179,7 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: Option<PathBuf>,
         /// Playback rate recorded in written frames.
-        #[arg(long, default_value_t = 30.0, value_parser = parse_fps)]
+        #[arg(long, default_value_t = skel_frames::DEFAULT_FPS, value_parser = parse_fps)]
         fps: f64,
         /// When to colour output.
         #[arg(long, value_name = "WHEN", default_value = "auto")]
@@ -224,7 +224,7 @@ enum Command {
         #[arg(long, value_parser = parse_positive, conflicts_with_all = ["stride", "cadence"])]
         speed: Option<f64>,
         /// Frames per second.
-        #[arg(long, default_value_t = 30.0, value_parser = parse_fps)]
+        #[arg(long, default_value_t = skel_frames::DEFAULT_FPS, value_parser = parse_fps)]
         fps: f64,
         /// Fit the walk into this many frames, the initial pose included (the paper's
         /// sequence has 88); at least 2.

@@ -44,6 +44,9 @@ impl FrameSink for Vec<Pose> {
 pub const FORMAT: &str = "skel-frames";
 /// The version this crate writes and reads.
 pub const VERSION: u32 = 1;
+/// The playback rate frames are made at unless the user says otherwise (`skelsim run --fps`,
+/// `walk`, the editor's preview).
+pub const DEFAULT_FPS: f64 = 30.0;
 
 /// A joint as the frames file describes it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

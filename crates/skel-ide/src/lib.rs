@@ -13,6 +13,7 @@ mod complete;
 mod hints;
 mod navigate;
 mod outline;
+mod preview;
 mod run;
 mod script;
 mod tokens;
@@ -24,7 +25,8 @@ pub use navigate::{definition, highlights, hover, prepare_rename, references, re
 pub use outline::{
     folding_ranges, joint_search, selection_ranges, symbols, Fold, FoldKind, JointMatch, Symbol,
 };
-pub use run::{run_script, Budget, ScriptRun, Stopped};
+pub use preview::{preview_figure, preview_script, NoPreview, Preview, StatementFrames};
+pub use run::{run_script, run_script_keeping, Budget, ScriptRun, Stopped};
 pub use script::{
     figure_candidates, joint_uses, no_figure_message, script_completions, script_definition,
     script_folding_ranges, script_highlights, script_hover, script_joint_at, script_symbols,

@@ -10,6 +10,7 @@
 
 use crate::ScriptAnalysis;
 use skel_diagnostics::{count, Diagnostic};
+use skel_frames::Frames;
 use skel_sim::{FrameSink, Pose, Processor, RunOptions};
 use std::time::{Duration, Instant};
 
@@ -26,6 +27,14 @@ impl Budget {
     /// scripts people write by hand, short enough that a run never holds up the next change.
     pub const EDITOR: Budget = Budget {
         frames: 20_000,
+        time: Duration::from_millis(250),
+    };
+
+    /// The live preview's: the frames are kept and sent to the editor (about 4 KB a frame for
+    /// the human), so fewer of them — 3 000 frames, 100 seconds at 30 fps — in the same
+    /// quarter of a second.
+    pub const PREVIEW: Budget = Budget {
+        frames: 3_000,
         time: Duration::from_millis(250),
     };
 }
@@ -52,6 +61,8 @@ pub struct ScriptRun {
     /// Frames the whole script makes.
     pub total: u64,
     pub stopped: Option<Stopped>,
+    /// The frames themselves, when the run was asked to keep them ([`run_script_keeping`]).
+    pub kept: Option<Frames>,
     budget: Budget,
 }
 
@@ -82,8 +93,28 @@ pub fn run_script(
     budget: Budget,
     cancelled: &dyn Fn() -> bool,
 ) -> Option<ScriptRun> {
+    run(analysis, budget, cancelled, false)
+}
+
+/// [`run_script`], keeping the frames it makes (at `fps`) in [`ScriptRun::kept`]: the live
+/// preview's run.
+pub fn run_script_keeping(
+    analysis: &ScriptAnalysis,
+    budget: Budget,
+    cancelled: &dyn Fn() -> bool,
+) -> Option<ScriptRun> {
+    run(analysis, budget, cancelled, true)
+}
+
+fn run(
+    analysis: &ScriptAnalysis,
+    budget: Budget,
+    cancelled: &dyn Fn() -> bool,
+    keep: bool,
+) -> Option<ScriptRun> {
     let program = analysis.program.as_ref()?;
     let figure = analysis.figure.as_ref()?.checked.figure.clone();
+    let kept = keep.then(|| Frames::new(&figure, skel_frames::DEFAULT_FPS));
     let mut sim = Processor::new(figure).ok()?;
     let mut sink = Budgeted {
         made: 0,
@@ -91,6 +122,7 @@ pub fn run_script(
         started: Instant::now(),
         cancelled,
         stopped: None,
+        kept,
     };
     let options = RunOptions {
         strict: false,
@@ -103,25 +135,27 @@ pub fn run_script(
         frames: sink.made,
         total: program.frames,
         stopped: sink.stopped,
+        kept: sink.kept,
         budget,
     })
 }
 
-/// A sink that keeps no frames and fails when the run must stop: the processor's one way
-/// to end a run early.
+/// A sink that counts frames (and keeps them, for the preview) and fails when the run must
+/// stop: the processor's one way to end a run early.
 struct Budgeted<'a> {
     made: u64,
     budget: Budget,
     started: Instant,
     cancelled: &'a dyn Fn() -> bool,
     stopped: Option<Stopped>,
+    kept: Option<Frames>,
 }
 
 /// How often (in frames) a run asks whether it was superseded: the question takes a lock.
 const ASK_EVERY: u64 = 32;
 
 impl FrameSink for Budgeted<'_> {
-    fn frame(&mut self, _: &Pose) -> std::io::Result<()> {
+    fn frame(&mut self, pose: &Pose) -> std::io::Result<()> {
         let stop = if self.made >= self.budget.frames {
             Some(Stopped::Frames)
         } else if self.started.elapsed() > self.budget.time {
@@ -136,6 +170,9 @@ impl FrameSink for Budgeted<'_> {
             return Err(std::io::Error::other("the run was stopped"));
         }
         self.made += 1;
+        if let Some(frames) = &mut self.kept {
+            frames.push_pose(pose);
+        }
         Ok(())
     }
 }

@@ -56,9 +56,12 @@ pub enum Op {
     /// The current pose, `frames` more times.
     Hold {
         frames: u32,
+        span: Span,
     },
     /// Back to the initial pose (one frame).
-    Reset,
+    Reset {
+        span: Span,
+    },
     Repeat {
         count: u32,
         body: Vec<Op>,
@@ -82,10 +85,10 @@ pub struct Program {
 pub fn frames_of(ops: &[Op]) -> u64 {
     ops.iter().fold(0u64, |sum, op| {
         sum.saturating_add(match op {
-            Op::Move { frames, .. } | Op::Together { frames, .. } | Op::Hold { frames } => {
+            Op::Move { frames, .. } | Op::Together { frames, .. } | Op::Hold { frames, .. } => {
                 u64::from(*frames)
             }
-            Op::Reset => 1,
+            Op::Reset { .. } => 1,
             Op::Repeat { count, body } => u64::from(*count).saturating_mul(frames_of(body)),
             Op::Call { call, .. } => u64::from(call.frames),
         })
@@ -198,9 +201,12 @@ impl<'a> Checker<'a> {
                     Some(w) => self.count(w, 1)?,
                     None => 1,
                 };
-                Some(Op::Hold { frames })
+                Some(Op::Hold {
+                    frames,
+                    span: stmt.span,
+                })
             }
-            StmtKind::Reset => Some(Op::Reset),
+            StmtKind::Reset => Some(Op::Reset { span: stmt.span }),
             StmtKind::Repeat | StmtKind::Together => {
                 if depth >= MAX_DEPTH {
                     self.diagnostics.push(
