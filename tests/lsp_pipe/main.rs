@@ -10,4 +10,5 @@ mod hints;
 mod lifecycle;
 mod line_endings;
 mod messages;
+mod preview;
 mod scripts;

@@ -12,6 +12,7 @@
 pub mod convert;
 pub mod framing;
 pub mod line_index;
+pub mod preview;
 pub mod scheduler;
 pub mod server;
 pub mod state;

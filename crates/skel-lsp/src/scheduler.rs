@@ -129,6 +129,6 @@ impl Backend {
 
 /// The generation a key's latest change gave it (0 if the state's lock is poisoned), which a
 /// debounced check compares with its own to know whether a newer change superseded it.
-fn current_generation(state: &Mutex<State>, key: &Key) -> u64 {
+pub(crate) fn current_generation(state: &Mutex<State>, key: &Key) -> u64 {
     state.lock().map(|s| s.current(key)).unwrap_or(0)
 }

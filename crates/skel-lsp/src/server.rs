@@ -12,6 +12,7 @@
 
 use crate::convert::{self, Sources};
 use crate::line_index::{Encoding, LineIndex};
+use crate::preview::{self, PlayerResult, PreviewParams, PreviewResult};
 use crate::state::{
     self, is_script, key_of, script_key, side_of, uri_of, Document, Key, ScriptFigure, Source,
     State,
@@ -20,7 +21,15 @@ use skel_ide::{Analysis, ScriptAnalysis, Side};
 use std::sync::{Arc, Mutex, MutexGuard};
 use tower_lsp_server::jsonrpc::{Error, ErrorCode, Result};
 use tower_lsp_server::ls_types::*;
-use tower_lsp_server::{Client, LanguageServer};
+use tower_lsp_server::{Client, ClientSocket, LanguageServer, LspService};
+
+/// The service: the protocol's methods and skel's own (`skel/preview`, `skel/player`).
+pub fn service() -> (LspService<Backend>, ClientSocket) {
+    LspService::build(Backend::new)
+        .custom_method(preview::PREVIEW, Backend::preview)
+        .custom_method(preview::PLAYER, Backend::player)
+        .finish()
+}
 
 pub struct Backend {
     pub(crate) client: Client,
@@ -212,6 +221,44 @@ impl Backend {
     /// The current analysis of a script, for a request.
     async fn script_snapshot(&self, uri: &Uri) -> Result<ScriptSnapshot> {
         script_snapshot(&self.state, uri).await
+    }
+
+    /// `skel/preview`: a script's frames, run within the preview's budget and stopped when
+    /// a newer change supersedes it, or a figure at rest (docs/lsp.md, "Preview").
+    pub async fn preview(&self, params: PreviewParams) -> Result<PreviewResult> {
+        let uri = params.text_document.uri;
+        let mut result = if is_script(&uri) {
+            let snap = self.script_snapshot(&uri).await?;
+            let key = script_key(&uri);
+            let generation = self.lock().current(&key);
+            let state = self.state.clone();
+            let superseded = move || crate::scheduler::current_generation(&state, &key) != generation;
+            compute(move || {
+                match skel_ide::preview_script(&snap.analysis, skel_ide::Budget::PREVIEW, &superseded) {
+                    Ok(p) => preview::to_result(p, &snap.sources(), Side::Script),
+                    Err(why) => preview::nothing(why, snap.script.version),
+                }
+            })
+            .await?
+        } else {
+            let snap = self.snapshot(&uri).await?;
+            let side = side_of(&uri);
+            compute(move || {
+                let sources = snap.sources();
+                match skel_ide::preview_figure(&snap.analysis) {
+                    Ok(p) => preview::to_result(p, &sources, side),
+                    Err(why) => preview::nothing(why, sources.source(side).and_then(|s| s.version)),
+                }
+            })
+            .await?
+        };
+        result.uri = Some(uri);
+        Ok(result)
+    }
+
+    /// `skel/player`: the page that draws a preview's frames.
+    pub async fn player(&self) -> Result<PlayerResult> {
+        Ok(preview::player())
     }
 }
 

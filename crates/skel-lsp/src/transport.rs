@@ -67,7 +67,7 @@ where
     I: AsyncRead + Unpin,
     O: AsyncWrite + Unpin + Send + 'static,
 {
-    let (service, socket) = LspService::new(Backend::new);
+    let (service, socket) = crate::server::service();
     serve_service(input, output, service, socket).await
 }
 

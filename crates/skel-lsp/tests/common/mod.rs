@@ -50,7 +50,7 @@ pub struct Server {
 impl Server {
     /// A fresh server. Must be called inside a tokio runtime.
     pub fn new() -> Server {
-        let (service, socket) = LspService::new(Backend::new);
+        let (service, socket) = skel_lsp::server::service();
         let (mut stream, mut sink) = socket.split();
         let (tx, rx) = mpsc::unbounded_channel();
         let client_requests = Arc::new(Mutex::new(Vec::new()));
