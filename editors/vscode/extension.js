@@ -10,6 +10,7 @@ const os = require('os');
 const path = require('path');
 const vscode = require('vscode');
 const { LanguageClient, TransportKind } = require('vscode-languageclient/node');
+const { Previews } = require('./preview');
 
 /** The client's id: vscode-languageclient reads the `skel.trace.server` setting from it. */
 const CLIENT_ID = 'skel';
@@ -221,6 +222,7 @@ async function activate(context) {
     outputChannel,
     traceOutputChannel,
     vscode.commands.registerCommand('skel.restartServer', restart),
+    ...new Previews(vscode, () => client).register(),
     vscode.workspace.onDidChangeConfiguration((event) => {
       if (event.affectsConfiguration('skel.server.path')) {
         void restart();

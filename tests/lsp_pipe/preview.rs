@@ -14,7 +14,8 @@ fn frames_of(result: &Value) -> skel_frames::Frames {
     skel_frames::read_frames(&result["frames"].to_string()).expect("skel-frames")
 }
 
-const WAVE: &str = "bend r_elbow x -60 over 10\nframe 5\nrepeat 2\n  bend r_wrist x 10 over 2\nend\n";
+const WAVE: &str =
+    "bend r_elbow x -60 over 10\nframe 5\nrepeat 2\n  bend r_wrist x 10 over 2\nend\n";
 
 #[test]
 fn a_scripts_frames_are_the_runs_with_the_statement_that_made_each() {
@@ -66,7 +67,12 @@ fn a_scripts_frames_are_the_runs_with_the_statement_that_made_each() {
         .collect();
     assert_eq!(
         made,
-        [(1, 10, 0, 26), (11, 5, 1, 7), (16, 2, 3, 26), (18, 2, 3, 26)]
+        [
+            (1, 10, 0, 26),
+            (11, 5, 1, 7),
+            (16, 2, 3, 26),
+            (18, 2, 3, 26)
+        ]
     );
     // The bundled human's files cannot be opened: no locations.
     let joints = result["joints"].as_array().unwrap();
@@ -98,8 +104,10 @@ fn a_broken_script_says_why_and_a_fixed_one_shows_again() {
     lsp.shut_down();
 }
 
-const LEG: &str = "l_hip: x -120 30;\nl_knee: x 0 150;\n\nbegin body\n  (l_hip l_knee l_ankle)\nend\n";
-const LEG_COORDS: &str = "body: 0 0.97 0;\nl_hip: 0.09 0.92 0;\nl_knee: 0.09 0.5 0.01;\nl_ankle: 0.09 0.08 -0.01;\n";
+const LEG: &str =
+    "l_hip: x -120 30;\nl_knee: x 0 150;\n\nbegin body\n  (l_hip l_knee l_ankle)\nend\n";
+const LEG_COORDS: &str =
+    "body: 0 0.97 0;\nl_hip: 0.09 0.92 0;\nl_knee: 0.09 0.5 0.01;\nl_ankle: 0.09 0.08 -0.01;\n";
 
 #[test]
 fn a_figure_is_shown_at_rest_and_its_joints_lead_to_their_declarations() {
@@ -116,7 +124,11 @@ fn a_figure_is_shown_at_rest_and_its_joints_lead_to_their_declarations() {
     assert_eq!(result["version"], json!(2));
     let frames = frames_of(&result);
     assert_eq!(frames.frames.len(), 1);
-    let knee = frames.joints.iter().position(|j| j.name == "l_knee").unwrap();
+    let knee = frames
+        .joints
+        .iter()
+        .position(|j| j.name == "l_knee")
+        .unwrap();
     assert_eq!(frames.frames[0].positions[knee], [0.09, 0.5, 0.01]);
     let at = &result["joints"][knee];
     assert_eq!(at["uri"], json!(skel_uri));
@@ -138,5 +150,26 @@ fn the_player_page_comes_from_the_server() {
     assert!(html.starts_with("<!doctype html>"), "{}", &html[..40]);
     assert!(html.contains("acquireVsCodeApi"));
     assert!(html.contains(r#""joints":[],"frames":[]"#));
+    lsp.shut_down();
+}
+
+#[test]
+fn every_file_has_a_preview_lens() {
+    let dir = tempfile::tempdir().unwrap();
+    let uri = file_uri(&dir.path().join("human-lens.moves"));
+    let mut lsp = Lsp::start();
+    lsp.initialize_plain();
+    lsp.open(&uri, "frame\n", 1);
+    let lenses = lsp.call(
+        "textDocument/codeLens",
+        json!({ "textDocument": { "uri": uri } }),
+    );
+    assert_eq!(
+        lenses,
+        json!([{
+            "range": { "start": { "line": 0, "character": 0 }, "end": { "line": 0, "character": 0 } },
+            "command": { "title": "▶ Preview", "command": "skel.openPreview", "arguments": [uri] }
+        }])
+    );
     lsp.shut_down();
 }

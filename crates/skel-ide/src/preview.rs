@@ -58,7 +58,12 @@ pub fn preview_script(
     let cut_short = run.cut_short();
     let frames = run.kept.ok_or("the run kept no frames")?;
     let mut statements = Vec::new();
-    statement_frames(&program.ops, &mut 1, frames.frames.len() as u64, &mut statements);
+    statement_frames(
+        &program.ops,
+        &mut 1,
+        frames.frames.len() as u64,
+        &mut statements,
+    );
     Ok(Preview {
         joints: declarations(figure),
         frames,
@@ -186,7 +191,8 @@ mod tests {
 
     #[test]
     fn every_frame_but_the_first_has_its_statement() {
-        let script = "bend knee x 30 over 4\nframe 2\nrepeat 2\n  bend hip x 10 over 3\nend\nreset\n";
+        let script =
+            "bend knee x 30 over 4\nframe 2\nrepeat 2\n  bend hip x 10 over 3\nend\nreset\n";
         let p = preview(script);
         assert_eq!(p.frames.frames.len(), 1 + 4 + 2 + 2 * 3 + 1);
         assert_eq!(p.total, 14);
@@ -216,8 +222,18 @@ mod tests {
     #[test]
     fn the_frames_are_the_processors() {
         let p = preview("bend knee x 90 over 2\n");
-        let knee = p.frames.joints.iter().position(|j| j.name == "knee").unwrap();
-        let foot = p.frames.joints.iter().position(|j| j.name == "foot").unwrap();
+        let knee = p
+            .frames
+            .joints
+            .iter()
+            .position(|j| j.name == "knee")
+            .unwrap();
+        let foot = p
+            .frames
+            .joints
+            .iter()
+            .position(|j| j.name == "foot")
+            .unwrap();
         let last = &p.frames.frames[2];
         // The knee bent 90°: the foot is half a unit from it, level with it.
         let (k, f) = (last.positions[knee], last.positions[foot]);
@@ -262,7 +278,12 @@ mod tests {
         let analysis = leg();
         let p = preview_figure(&analysis).unwrap();
         assert_eq!(p.frames.frames.len(), 1);
-        let knee = p.frames.joints.iter().position(|j| j.name == "knee").unwrap();
+        let knee = p
+            .frames
+            .joints
+            .iter()
+            .position(|j| j.name == "knee")
+            .unwrap();
         assert_eq!(p.frames.frames[0].positions[knee], [0.0, 0.5, 0.0]);
         let place = p.joints[knee].unwrap();
         assert_eq!(place.side, Side::Skeleton);
@@ -271,8 +292,14 @@ mod tests {
 
     #[test]
     fn nothing_to_preview_says_why() {
-        let broken = Analysis::new(Some("a: q 1 2;\nbegin body (a) end\n"), Some("body: 0 0 0;\n"));
-        assert_eq!(preview_figure(&broken).unwrap_err(), "the figure has errors");
+        let broken = Analysis::new(
+            Some("a: q 1 2;\nbegin body (a) end\n"),
+            Some("body: 0 0 0;\n"),
+        );
+        assert_eq!(
+            preview_figure(&broken).unwrap_err(),
+            "the figure has errors"
+        );
         let analysis = ScriptAnalysis::new("bend nope x 3\n", Some(leg()), "leg.skel");
         assert_eq!(
             preview_script(&analysis, Budget::PREVIEW, &|| false).unwrap_err(),

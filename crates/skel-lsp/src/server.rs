@@ -232,9 +232,14 @@ impl Backend {
             let key = script_key(&uri);
             let generation = self.lock().current(&key);
             let state = self.state.clone();
-            let superseded = move || crate::scheduler::current_generation(&state, &key) != generation;
+            let superseded =
+                move || crate::scheduler::current_generation(&state, &key) != generation;
             compute(move || {
-                match skel_ide::preview_script(&snap.analysis, skel_ide::Budget::PREVIEW, &superseded) {
+                match skel_ide::preview_script(
+                    &snap.analysis,
+                    skel_ide::Budget::PREVIEW,
+                    &superseded,
+                ) {
                     Ok(p) => preview::to_result(p, &snap.sources(), Side::Script),
                     Err(why) => preview::nothing(why, snap.script.version),
                 }
@@ -526,6 +531,9 @@ impl LanguageServer for Backend {
                 workspace_symbol_provider: Some(OneOf::Left(true)),
                 folding_range_provider: Some(FoldingRangeProviderCapability::Simple(true)),
                 inlay_hint_provider: Some(OneOf::Left(true)),
+                code_lens_provider: Some(CodeLensOptions {
+                    resolve_provider: Some(false),
+                }),
                 selection_range_provider: Some(SelectionRangeProviderCapability::Simple(true)),
                 completion_provider: Some(CompletionOptions {
                     trigger_characters: Some(vec!["(".to_string(), " ".to_string()]),
@@ -928,6 +936,21 @@ impl LanguageServer for Backend {
             }
         }
         Ok(Some(WorkspaceSymbolResponse::Flat(out)))
+    }
+
+    /// "▶ Preview" above the first line of every skeleton, coordinate file and script: the
+    /// VS Code extension's `skel.openPreview` command with the document (docs/lsp.md,
+    /// "Preview"). Other clients get the frames through `skel/preview` themselves.
+    async fn code_lens(&self, params: CodeLensParams) -> Result<Option<Vec<CodeLens>>> {
+        Ok(Some(vec![CodeLens {
+            range: Range::default(),
+            command: Some(Command {
+                title: "▶ Preview".to_string(),
+                command: "skel.openPreview".to_string(),
+                arguments: Some(vec![serde_json::json!(params.text_document.uri)]),
+            }),
+            data: None,
+        }]))
     }
 
     /// Segment lengths after a coordinate file's lines (docs/lsp.md).

@@ -19,6 +19,13 @@ const FAKE_PATH = '/fake/bin';
 process.env.PATH = FAKE_PATH;
 const EXTENSION = require.resolve('../extension.js');
 
+/** vscode.Uri, as much of it as the extension uses. */
+class FakeUri {
+  constructor(text) { this.text = text; this.path = text.replace(/^file:\/\//, ''); }
+  static parse(text) { return new FakeUri(text); }
+  toString() { return this.text; }
+}
+
 /** A fresh fake VS Code and language client library, and the extension loaded against them. */
 function load({ settings = {}, failing = new Set(), crashing = new Set(), choice, remoteName } = {}) {
   const world = {
@@ -29,6 +36,14 @@ function load({ settings = {}, failing = new Set(), crashing = new Set(), choice
     configListeners: [],
     channels: [],
     clients: [],
+    // The preview's world: webview panels, the script's editor, shown documents.
+    panels: [],
+    editors: [],
+    shown: [],
+    infos: [],
+    listeners: { change: [], save: [], selection: [] },
+    requests: [],
+    answers: {},
   };
 
   const disposable = () => ({ dispose() {} });
@@ -46,7 +61,21 @@ function load({ settings = {}, failing = new Set(), crashing = new Set(), choice
         world.configListeners.push(listener);
         return disposable();
       },
+      onDidChangeTextDocument(listener) {
+        world.listeners.change.push(listener);
+        return disposable();
+      },
+      onDidSaveTextDocument(listener) {
+        world.listeners.save.push(listener);
+        return disposable();
+      },
     },
+    Uri: FakeUri,
+    ViewColumn: { One: 1, Two: 2, Beside: -2 },
+    ThemeColor: class { constructor(id) { this.id = id; } },
+    Range: class { constructor(a, b, c, d) { Object.assign(this, { start: { line: a, character: b }, end: { line: c, character: d } }); } },
+    TextEditorRevealType: { InCenterIfOutsideViewport: 2 },
+    TextEditorSelectionChangeKind: { Keyboard: 1, Mouse: 2, Command: 3 },
     env: { remoteName },
     window: {
       createOutputChannel(name, options) {
@@ -56,6 +85,31 @@ function load({ settings = {}, failing = new Set(), crashing = new Set(), choice
         }
         world.channels.push(channel);
         return channel;
+      },
+      get activeTextEditor() { return world.editors[0]; },
+      get visibleTextEditors() { return world.editors; },
+      createTextEditorDecorationType(options) { return { options, dispose() {} }; },
+      onDidChangeTextEditorSelection(listener) {
+        world.listeners.selection.push(listener);
+        return disposable();
+      },
+      showInformationMessage(message) { world.infos.push(message); return Promise.resolve(undefined); },
+      async showTextDocument(uri, options) { world.shown.push({ uri: uri.toString(), options }); },
+      createWebviewPanel(viewType, title, column, options) {
+        const panel = {
+          viewType, title, column, options, html: '', posted: [], revealed: 0, onDispose: [], onMessage: [],
+          webview: {
+            set html(v) { panel.html = v; }, get html() { return panel.html; },
+            postMessage: async (m) => { panel.posted.push(m); return true; },
+            onDidReceiveMessage: (l) => { panel.onMessage.push(l); return disposable(); },
+          },
+          onDidDispose: (l) => { panel.onDispose.push(l); return disposable(); },
+          reveal() { panel.revealed++; },
+          dispose() { panel.onDispose.forEach((l) => l()); },
+          receive(m) { panel.onMessage.forEach((l) => l(m)); },
+        };
+        world.panels.push(panel);
+        return panel;
       },
       showErrorMessage(message, ...items) {
         world.errors.push({ message, items });
@@ -97,6 +151,11 @@ function load({ settings = {}, failing = new Set(), crashing = new Set(), choice
     async dispose() {
       this.running = false;
       this.disposed++;
+    }
+    async sendRequest(method, params) {
+      world.requests.push({ method, params });
+      const answer = world.answers[method];
+      return typeof answer === 'function' ? answer(params) : answer;
     }
   }
   const languageclient = { LanguageClient, TransportKind: { stdio: 0, ipc: 1, pipe: 2, socket: 3 } };
@@ -277,4 +336,105 @@ test('serverCommand: empty means skel-lsp on PATH; ~ and workspace-relative path
   assert.equal(serverCommand('target/debug/skel-lsp', '/ws'), '/ws/target/debug/skel-lsp');
   assert.equal(serverCommand('target/debug/skel-lsp', undefined), 'target/debug/skel-lsp');
   assert.equal(serverCommand('skel-lsp-dev', '/ws'), 'skel-lsp-dev', 'a bare name is looked up on PATH');
+});
+
+// ---- The live preview (preview.js), against the fakes above -----------------------------
+
+const SCRIPT = 'file:///ws/human-wave.moves';
+const range = (l0, c0, l1, c1) => ({ start: { line: l0, character: c0 }, end: { line: l1, character: c1 } });
+const PREVIEW = {
+  uri: SCRIPT,
+  version: 4,
+  frames: { format: 'skel-frames', version: 1, fps: 30, joints: [], frames: [] },
+  reason: null,
+  statements: [
+    { first: 1, count: 10, range: range(0, 0, 0, 26) },
+    { first: 11, count: 5, range: range(1, 0, 1, 7) },
+  ],
+  joints: [null, { uri: 'file:///ws/human.skel', range: range(3, 0, 3, 6) }],
+  total: 16,
+  cutShort: null,
+};
+const PLAYER = '<!doctype html><meta http-equiv="Content-Security-Policy" content="default-src \'none\'; script-src \'unsafe-inline\'; style-src \'unsafe-inline\'"><style>a{}</style><script>1</script><script type="application/json" id="frames">{}</script>';
+
+async function previewWorld() {
+  const w = load();
+  w.answers['skel/player'] = { html: PLAYER };
+  w.answers['skel/preview'] = PREVIEW;
+  const decorations = [];
+  w.editors.push({
+    document: { uri: FakeUri.parse(SCRIPT), languageId: 'skel-moves' },
+    viewColumn: 1,
+    setDecorations: (type, ranges) => decorations.push(ranges),
+    revealRange() {},
+  });
+  w.decorations = decorations;
+  await w.extension.activate(w.context);
+  return w;
+}
+
+test('Open Preview: a webview beside the script, with the server\'s player under a strict policy', async () => {
+  const w = await previewWorld();
+  await w.commands.get('skel.openPreview')();
+  assert.equal(w.panels.length, 1);
+  const [panel] = w.panels;
+  assert.equal(panel.title, 'Preview human-wave.moves');
+  assert.deepEqual(panel.column, { viewColumn: -2, preserveFocus: true });
+  assert.equal(panel.options.enableScripts, true);
+  assert.deepEqual(panel.options.localResourceRoots, []);
+  assert.deepEqual(w.requests.map((r) => r.method), ['skel/player']);
+  // No 'unsafe-inline': the page's own script and style run by a nonce, nothing loads.
+  const policy = panel.html.match(/content="([^"]*)"/)[1];
+  const nonce = policy.match(/'nonce-([^']+)'/)[1];
+  assert.equal(policy, `default-src 'none'; script-src 'nonce-${nonce}'; style-src 'nonce-${nonce}'; img-src data: blob:`);
+  assert.equal((panel.html.match(new RegExp(`<script nonce="${nonce.replace(/[+/=]/g, '\\$&')}"`, 'g')) || []).length, 1);
+  assert.ok(panel.html.includes(`<style nonce="${nonce}">`));
+  // The same document again: the panel is shown, not made twice.
+  await w.commands.get('skel.openPreview')(FakeUri.parse(SCRIPT));
+  assert.equal(w.panels.length, 1);
+  assert.equal(panel.revealed, 1);
+});
+
+test('the preview asks for frames when the page is ready and after each pause in typing', async () => {
+  const w = await previewWorld();
+  await w.commands.get('skel.openPreview')(SCRIPT);
+  const [panel] = w.panels;
+  panel.receive({ type: 'ready' });
+  await until(() => panel.posted.length === 1, 'the frames');
+  assert.deepEqual(w.requests.at(-1), { method: 'skel/preview', params: { textDocument: { uri: SCRIPT } } });
+  assert.deepEqual(panel.posted[0], { type: 'frames', frames: PREVIEW.frames, title: 'human-wave.moves', notice: '' });
+  // Typing: one request after the pause, not one per keystroke.
+  const event = { document: { languageId: 'skel-moves' } };
+  for (let i = 0; i < 5; i++) w.listeners.change.forEach((l) => l(event));
+  await until(() => panel.posted.length === 2, 'the refreshed frames');
+  await new Promise((r) => setTimeout(r, 300));
+  assert.equal(w.requests.filter((r) => r.method === 'skel/preview').length, 2);
+  // A script with errors: the picture stays, and says why.
+  w.answers['skel/preview'] = { ...PREVIEW, frames: null, reason: 'the script or its figure has errors' };
+  w.listeners.change.forEach((l) => l(event));
+  await until(() => panel.posted.length === 3, 'the notice');
+  assert.deepEqual(panel.posted[2], { type: 'notice', text: 'the script or its figure has errors: showing the last version without them' });
+});
+
+test('frame to statement, cursor to frame, joint to declaration', async () => {
+  const w = await previewWorld();
+  await w.commands.get('skel.openPreview')(SCRIPT);
+  const [panel] = w.panels;
+  panel.receive({ type: 'ready' });
+  await until(() => panel.posted.length === 1, 'the frames');
+  panel.receive({ type: 'frame', frame: 12 });
+  assert.deepEqual(JSON.parse(JSON.stringify(w.decorations.at(-1))), [range(1, 0, 1, 7)]);
+  panel.receive({ type: 'frame', frame: 0 });
+  assert.deepEqual(w.decorations.at(-1), [], 'the initial pose: no statement');
+  // The cursor on the first line's statement shows its first frame.
+  const editor = w.editors[0];
+  w.listeners.selection.forEach((l) => l({ textEditor: editor, kind: 1, selections: [{ active: { line: 0, character: 5 } }] }));
+  assert.deepEqual(panel.posted.at(-1), { type: 'seek', frame: 1 });
+  panel.receive({ type: 'joint', joint: 1, name: 'l_knee' });
+  await until(() => w.shown.length === 1, 'the declaration');
+  assert.equal(w.shown[0].uri, 'file:///ws/human.skel');
+  assert.deepEqual(JSON.parse(JSON.stringify(w.shown[0].options.selection)), range(3, 0, 3, 6));
+  panel.receive({ type: 'joint', joint: 0, name: 'body' });
+  await until(() => w.infos.length === 1, 'the message');
+  assert.match(w.infos[0], /body belongs to a bundled figure/);
 });

@@ -15,6 +15,7 @@ const path = require('node:path');
 const { pathToFileURL } = require('node:url');
 const rpc = require('vscode-jsonrpc/node');
 const lsp = require('vscode-languageserver-protocol');
+const { webviewHtml, statementOfFrame, frameOfPosition } = require('../preview');
 
 const REPO = path.join(__dirname, '..', '..', '..');
 const SERVER = process.env.SKEL_LSP || path.join(REPO, 'target', 'debug', 'skel-lsp');
@@ -314,6 +315,24 @@ test('skel-lsp end to end: diagnostics, hover, formatting, rename, a script, shu
   });
   const scriptFixed = await diagnostics.next('diagnostics of the fixed script', (p) => p.uri === scriptUri && p.version === 2);
   assert.deepEqual(scriptFixed.diagnostics, []);
+
+  // The preview's requests, as preview.js sends them: the fixed script's frames (1 + 10 +
+  // 3 × 5) with its statements, against the human beside it, whose joints have declarations.
+  const shown = await within(connection.sendRequest('skel/preview', { textDocument: { uri: scriptUri } }), 'skel/preview');
+  assert.equal(shown.version, 2);
+  assert.equal(shown.frames.format, 'skel-frames');
+  assert.equal(shown.frames.frames.length, 26);
+  assert.deepEqual(shown.statements.map((s) => [s.first, s.count, s.range.start.line]), [[1, 10, 0], [11, 5, 2], [16, 5, 2], [21, 5, 2]]);
+  assert.equal(statementOfFrame(shown.statements, 18).first, 16);
+  assert.equal(frameOfPosition(shown.statements, { line: 2, character: 3 }), 11);
+  const shownElbow = shown.frames.joints.findIndex((j) => j.name === 'r_elbow');
+  assert.equal(shown.joints[shownElbow].uri, skelUri);
+  assert.equal(textOf(text, shown.joints[shownElbow].range), 'r_elbow');
+  const player = await within(connection.sendRequest('skel/player'), 'skel/player');
+  const page = webviewHtml(player.html, 'TESTNONCE');
+  assert.ok(!page.includes('unsafe-inline'), 'the webview policy allows no inline code without the nonce');
+  const scripts = page.match(/<script[^>]*>/g);
+  assert.deepEqual(scripts, ['<script type="application/json" id="frames">', '<script nonce="TESTNONCE">']);
 
   // A clean shutdown: the response, then exit with status 0.
   const shut = await within(connection.sendRequest(lsp.ShutdownRequest.type), 'shutdown');
