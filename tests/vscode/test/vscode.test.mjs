@@ -211,6 +211,53 @@ step('a .moves script gets diagnostics as it is typed', async (page) => {
   await until('the error to go with the revert', async () => (await problemCounts(page)).errors === before.errors);
 });
 
+/** The preview's webview frame: the one with the player's page and its frames in it. */
+async function previewFrame(page) {
+  return until('the preview drawing its frames', async () => {
+    for (const frame of page.frames()) {
+      const frames = await frame.evaluate(() => window.__skel?.state().frames).catch(() => undefined);
+      if (frames > 1) return frame;
+    }
+    return false;
+  });
+}
+
+/** Pixels of the preview's canvas that are not its background. */
+const drawn = (frame) => frame.evaluate(() => {
+  const canvas = document.getElementById('canvas');
+  const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+  let n = 0;
+  for (let i = 0; i < data.length; i += 4) {
+    if (Math.abs(data[i] - data[0]) + Math.abs(data[i + 1] - data[1]) + Math.abs(data[i + 2] - data[2]) > 60) n++;
+  }
+  return n;
+});
+
+step('the preview shows the script moving, follows the cursor and updates as it is typed', async (page) => {
+  const name = 'human-kneebend.moves';
+  const text = onDisk(name);
+  await openFile(page, name);
+  await command(page, 'Skel: Open Preview');
+  const frame = await previewFrame(page);
+  const state = () => frame.evaluate(() => window.__skel.state());
+  // The kneebend: 1 + 10 + 30 + 15 + 30 frames, drawn.
+  assert.equal((await state()).frames, 86);
+  await frame.evaluate(() => window.__skel.drawNow());
+  assert.ok((await drawn(frame)) > 1500, 'the figure is drawn in the webview');
+  await page.screenshot({ path: join(SCRATCH, 'screenshots', 'preview.png') });
+  // The cursor on the third statement (`frame 15`, frames 41-55) shows its first frame.
+  await openFile(page, name);
+  const at = position(text, 'frame', 1);
+  await goTo(page, at.line, at.column + 1);
+  await until('the preview at frame 41', async () => (await state()).frame === 41);
+  // Typing a statement at the end: the preview gets its frames.
+  await page.keyboard.press('Control+End');
+  await page.keyboard.type('\nframe 30\n');
+  await until('the preview with 30 more frames', async () => (await state()).frames === 116);
+  await command(page, 'File: Revert File');
+  await until('the preview back to 86 frames', async () => (await state()).frames === 86);
+});
+
 step('rename of a joint edits the .skel and its .coords, and both are saved', async (page) => {
   const old = 'l_knee', renamed = 'l_knee_joint';
   const whole = (text) => text.replace(new RegExp(`(?<![A-Za-z0-9_])${old}(?![A-Za-z0-9_])`, 'g'), renamed);
