@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Tests the VS Code extension in real VS Code: code-server (VS Code 1.139 for the browser, from
-# npm), with the packaged .vsix installed and the debug skel-lsp that the rest of the suite
-# builds, driven from Debian's headless Chromium by playwright-core (tests/vscode). It covers
-# activation, a diagnostic with its code in Problems, hover, Format Document, saving an
-# untouched canonical file, rename across .skel and .coords, a script's diagnostics, E0015's
-# squiggle and quick fix, the trace channel and the one notification for a missing server
+# npm), with the linux-x64 .vsix installed, carrying the debug skel-lsp that the rest of the
+# suite builds (no skel.server.path: the one-step install), driven from Debian's headless
+# Chromium by playwright-core (tests/vscode). It covers activation, a diagnostic with its code
+# in Problems, hover, Format Document, saving an untouched canonical file, rename across .skel
+# and .coords, a script's diagnostics, the live preview, E0015's squiggle and quick fix, the
+# trace channel and the one notification for a missing server
 # (tests/vscode/test/vscode.test.mjs says how each is checked).
 #
 # Installs what it needs: Debian's chromium, libkrb5-dev, make, g++ and python3 (as root with
@@ -78,20 +79,21 @@ finish() {
 trap finish EXIT
 trap 'exit 130' INT TERM
 
+# The one-step install a user gets: the linux-x64 .vsix carrying the server (here the debug
+# build, in place of the release one `npm run package` builds), and no skel.server.path.
 (cd editors/vscode && npm ci --no-audit --no-fund >/dev/null &&
-  bash scripts/package.sh --out "$scratch/skel.vsix" >/dev/null)
+  SKEL_LSP="$SKEL_LSP" bash scripts/package.sh --target linux-x64 --out "$scratch/skel.vsix" >/dev/null)
 "$node24" "$code_server_js" --user-data-dir "$scratch/data" --extensions-dir "$scratch/extensions" \
   --install-extension "$scratch/skel.vsix"
 
 # The workspace: the bundled human (canonical files, and a script that moves it) and the
-# fixtures in tests/vscode/workspace. The user settings: the server, a trace, and nothing that
+# fixtures in tests/vscode/workspace. The user settings: a trace, and nothing that
 # VS Code for the web does unlike the desktop (it saves after a delay by default).
 mkdir -p "$scratch/workspace" "$scratch/data/User" "$scratch/screenshots"
 cp skeletons/human.skel skeletons/human.coords skeletons/human-kneebend.moves tests/vscode/workspace/* \
   "$scratch/workspace/"
 cat >"$scratch/data/User/settings.json" <<JSON
 {
-  "skel.server.path": "$SKEL_LSP",
   "skel.trace.server": "messages",
   "security.workspace.trust.enabled": false,
   "workbench.startupEditor": "none",

@@ -27,18 +27,25 @@ let traceOutputChannel;
 /** Serialises start, stop and restart, so that a restart during a start waits for it. */
 let pending = Promise.resolve();
 
+/** Where a platform-specific .vsix carries its server (scripts/package.sh --target). */
+const BUNDLED_SERVER = path.join('server', process.platform === 'win32' ? 'skel-lsp.exe' : 'skel-lsp');
+/** The extension's folder, once activated. */
+let extensionPath = '';
+
 /**
- * The command that starts the server: the `skel.server.path` setting, or `skel-lsp` (found on
- * PATH) when it is empty. `~` is the home folder; a relative path with a folder in it is taken
- * from the first workspace folder.
+ * The command that starts the server: the `skel.server.path` setting; when it is empty, the
+ * server inside the extension (`bundled`, a platform-specific .vsix carries one), else
+ * `skel-lsp` found on PATH. `~` is the home folder; a relative path with a folder in it is
+ * taken from the first workspace folder.
  * @param {string | undefined} configured
  * @param {string | undefined} workspaceFolder
+ * @param {string | undefined} [bundled]
  * @returns {string}
  */
-function serverCommand(configured, workspaceFolder) {
+function serverCommand(configured, workspaceFolder, bundled) {
   const value = (configured || '').trim();
   if (!value) {
-    return 'skel-lsp';
+    return bundled || 'skel-lsp';
   }
   if (value === '~' || value.startsWith('~/')) {
     return path.join(os.homedir(), value.slice(1));
@@ -74,7 +81,8 @@ function findExecutable(command) {
 function configuredCommand() {
   const configured = vscode.workspace.getConfiguration('skel').get('server.path', '');
   const folder = vscode.workspace.workspaceFolders?.[0]?.uri.fsPath;
-  return serverCommand(configured, folder);
+  const bundled = extensionPath ? path.join(extensionPath, BUNDLED_SERVER) : '';
+  return serverCommand(configured, folder, bundled && findExecutable(bundled) ? bundled : undefined);
 }
 
 /**
@@ -216,6 +224,7 @@ function restart() {
  * @returns {Promise<void>}
  */
 async function activate(context) {
+  extensionPath = context.extensionPath || '';
   outputChannel = vscode.window.createOutputChannel(CLIENT_NAME, { log: true });
   traceOutputChannel = vscode.window.createOutputChannel(`${CLIENT_NAME} Trace`, { log: true });
   context.subscriptions.push(

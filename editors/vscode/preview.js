@@ -132,10 +132,9 @@ class Previews {
       }),
       vscode.workspace.onDidSaveTextDocument(() => this.panels.size > 0 && this.schedule()),
       vscode.window.onDidChangeTextEditorSelection((event) => {
+        // Every kind of move: the keyboard, the mouse, and commands such as Go to Line.
         const panel = this.panels.get(event.textEditor.document.uri.toString());
-        if (panel && event.kind !== vscode.TextEditorSelectionChangeKind.Command) {
-          panel.seekTo(event.selections[0].active);
-        }
+        if (panel) panel.seekTo(event.selections[0].active);
       }),
       { dispose: () => { for (const p of [...this.panels.values()]) p.dispose(); } },
     ];

@@ -426,9 +426,10 @@ test('frame to statement, cursor to frame, joint to declaration', async () => {
   assert.deepEqual(JSON.parse(JSON.stringify(w.decorations.at(-1))), [range(1, 0, 1, 7)]);
   panel.receive({ type: 'frame', frame: 0 });
   assert.deepEqual(w.decorations.at(-1), [], 'the initial pose: no statement');
-  // The cursor on the first line's statement shows its first frame.
+  // The cursor on the first line's statement shows its first frame, however it got there: by
+  // a command too (kind 3, as Go to Line moves it, which the real-VS-Code test found).
   const editor = w.editors[0];
-  w.listeners.selection.forEach((l) => l({ textEditor: editor, kind: 1, selections: [{ active: { line: 0, character: 5 } }] }));
+  w.listeners.selection.forEach((l) => l({ textEditor: editor, kind: 3, selections: [{ active: { line: 0, character: 5 } }] }));
   assert.deepEqual(panel.posted.at(-1), { type: 'seek', frame: 1 });
   panel.receive({ type: 'joint', joint: 1, name: 'l_knee' });
   await until(() => w.shown.length === 1, 'the declaration');
@@ -437,4 +438,20 @@ test('frame to statement, cursor to frame, joint to declaration', async () => {
   panel.receive({ type: 'joint', joint: 0, name: 'body' });
   await until(() => w.infos.length === 1, 'the message');
   assert.match(w.infos[0], /body belongs to a bundled figure/);
+});
+
+test('a platform-specific .vsix starts the server it carries, unless skel.server.path names another', async () => {
+  const bundled = path.join('/ext', 'server', 'skel-lsp');
+  const w = load();
+  w.context.extensionPath = '/ext';
+  await w.extension.activate(w.context);
+  assert.equal(w.clients[0].serverOptions.command, bundled);
+  w.changeSetting('server.path', '/opt/skel-lsp');
+  await until(() => w.clients.length === 2 && w.clients[1].running, 'the restart');
+  assert.equal(w.clients[1].serverOptions.command, '/opt/skel-lsp');
+  // A .vsix without a server (the universal one): skel-lsp from PATH.
+  const plain = load({ failing: new Set([bundled]) });
+  plain.context.extensionPath = '/ext';
+  await plain.extension.activate(plain.context);
+  assert.equal(plain.clients[0].serverOptions.command, 'skel-lsp');
 });

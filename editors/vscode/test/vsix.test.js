@@ -56,3 +56,35 @@ test('the .vsix holds what the extension needs and no tests', () => {
     assert.ok(!/node_modules\/(@vscode\/vsce|typescript|vscode-tmgrammar-test)\//.test(f), `dev dependency ${f} is packaged`);
   }
 });
+
+test('npm run package: a linux-x64 .vsix carrying the server, executable (extension.test.js: the extension starts it)', () => {
+  // The debug server the suite builds (scripts/test-editors.sh), standing in for the release
+  // one that `npm run package` builds: the packaging is the same.
+  const server = process.env.SKEL_LSP || path.join(ROOT, '..', '..', 'target', 'debug', 'skel-lsp');
+  assert.ok(fs.existsSync(server), `${server} does not exist: cargo build --bin skel-lsp`);
+  assert.equal(pkg.scripts.package, 'bash scripts/package.sh --target linux-x64');
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'skel-vsix-'));
+  try {
+    const out = path.join(dir, 'skel-linux-x64.vsix');
+    const r = spawnSync('bash', ['scripts/package.sh', '--target', 'linux-x64', '--out', out], {
+      cwd: ROOT, encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env, SKEL_LSP: server },
+    });
+    assert.equal(r.status, 0, r.stdout + r.stderr);
+    assert.ok(!fs.existsSync(path.join(ROOT, 'server')), 'the copy of the server is removed after packaging');
+    // The zip's entries with their Unix modes (Python's zipfile: no zip library in Node).
+    const list = spawnSync('python3', ['-c', [
+      'import sys, zipfile',
+      'for i in zipfile.ZipFile(sys.argv[1]).infolist(): print(oct(i.external_attr >> 16), i.file_size, i.filename)',
+    ].join('\n'), out], { encoding: 'utf8' });
+    assert.equal(list.status, 0, list.stderr);
+    const entry = list.stdout.split('\n').find((l) => l.endsWith(' extension/server/skel-lsp'));
+    assert.ok(entry, `no extension/server/skel-lsp in:\n${list.stdout}`);
+    const [mode, size] = entry.split(' ');
+    assert.ok((parseInt(mode.replace(/^0o/, ''), 8) & 0o111) !== 0, `the packaged server is not executable: ${mode}`);
+    assert.equal(Number(size), fs.statSync(server).size);
+    const manifest = spawnSync('python3', ['-c', 'import sys, zipfile; print(zipfile.ZipFile(sys.argv[1]).read("extension.vsixmanifest").decode())', out], { encoding: 'utf8' });
+    assert.match(manifest.stdout, /TargetPlatform="linux-x64"/);
+  } finally {
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
+});
