@@ -214,7 +214,7 @@ pub struct Plan {
     /// Where each step's foot is set: the straight walk's place carried by this motion
     /// (index 0: the initial stance). See [`Plan::turn_steps`].
     pub(super) transforms: Vec<Rigid>,
-    /// How the walk is driven (see [`placed`]): every leg placed from its hip and the trunk
+    /// How the walk is driven (see `plan::placed`): every leg placed from its hip and the trunk
     /// moved as a rigid whole, or the paper's support by global pivots.
     pub placed: bool,
 }
