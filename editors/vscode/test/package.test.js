@@ -134,17 +134,24 @@ test('the settings: skel.server.path and skel.trace.server', () => {
   assert.equal(props['skel.trace.server'].enumDescriptions.length, 3);
 });
 
-test('the restart command and activation', () => {
+test('the commands (restart, preview), the preview in the editor title of every language, and activation', () => {
   assert.deepEqual(contributes.commands, [
     { command: 'skel.restartServer', title: 'Restart Language Server', category: 'Skel' },
+    { command: 'skel.openPreview', title: 'Open Preview', category: 'Skel', icon: '$(open-preview)' },
   ]);
-  const shown = `${contributes.commands[0].category}: ${contributes.commands[0].title}`;
-  assert.equal(shown, 'Skel: Restart Language Server');
+  const shown = contributes.commands.map((c) => `${c.category}: ${c.title}`);
+  assert.deepEqual(shown, ['Skel: Restart Language Server', 'Skel: Open Preview']);
+  const title = contributes.menus['editor/title'];
+  assert.equal(title.length, 1);
+  assert.equal(title[0].command, 'skel.openPreview');
+  assert.equal(title[0].group, 'navigation');
   for (const language of contributes.languages) {
     assert.ok(pkg.activationEvents.includes(`onLanguage:${language.id}`), language.id);
+    assert.ok(title[0].when.includes(`editorLangId == ${language.id}`), `no preview button for ${language.id}`);
   }
   assert.ok(fs.existsSync(path.join(ROOT, pkg.main)), pkg.main);
-  const source = fs.readFileSync(path.join(ROOT, pkg.main), 'utf8');
+  // Each command is registered by the client or the preview (extension.test.js runs them).
+  const source = ['extension.js', 'preview.js'].map((f) => fs.readFileSync(path.join(ROOT, f), 'utf8')).join('\n');
   for (const c of contributes.commands) assert.ok(source.includes(`'${c.command}'`), c.command);
 });
 
