@@ -185,6 +185,10 @@ mod tests {
         preview_script(&analysis, Budget::PREVIEW, &|| false).unwrap()
     }
 
+    fn joint(p: &Preview, name: &str) -> usize {
+        p.frames.joints.iter().position(|j| j.name == name).unwrap()
+    }
+
     fn text_of<'a>(script: &'a str, s: &StatementFrames) -> &'a str {
         &script[s.start..s.end]
     }
@@ -222,18 +226,8 @@ mod tests {
     #[test]
     fn the_frames_are_the_processors() {
         let p = preview("bend knee x 90 over 2\n");
-        let knee = p
-            .frames
-            .joints
-            .iter()
-            .position(|j| j.name == "knee")
-            .unwrap();
-        let foot = p
-            .frames
-            .joints
-            .iter()
-            .position(|j| j.name == "foot")
-            .unwrap();
+        let knee = joint(&p, "knee");
+        let foot = joint(&p, "foot");
         let last = &p.frames.frames[2];
         // The knee bent 90°: the foot is half a unit from it, level with it.
         let (k, f) = (last.positions[knee], last.positions[foot]);
@@ -278,12 +272,7 @@ mod tests {
         let analysis = leg();
         let p = preview_figure(&analysis).unwrap();
         assert_eq!(p.frames.frames.len(), 1);
-        let knee = p
-            .frames
-            .joints
-            .iter()
-            .position(|j| j.name == "knee")
-            .unwrap();
+        let knee = joint(&p, "knee");
         assert_eq!(p.frames.frames[0].positions[knee], [0.0, 0.5, 0.0]);
         let place = p.joints[knee].unwrap();
         assert_eq!(place.side, Side::Skeleton);
